@@ -149,7 +149,9 @@ SHORT = {"sod": ["time.end=0.02", "time.output_interval=0.01", "setup.n_left=80"
          "periodic_box": ["time.end=0.02", "time.output_interval=0.01", "setup.n=8"],
          **{name: ["time.end=0.1", "time.output_interval=0.05"]
             for name in ("uniform_1d", "pulse_prescribed", "pulse_nonreflecting",
-                         "nozzle_subsonic", "nozzle_supersonic", "nozzle_shock")}}
+                         "nozzle_subsonic", "nozzle_supersonic", "nozzle_shock")},
+         **{name: ["time.end=0.1", "time.output_interval=0.05", "setup.average_from=0.05"]
+            for name in ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")}}
 
 
 @pytest.mark.parametrize("path", CASE_FILES, ids=[p.stem for p in CASE_FILES])

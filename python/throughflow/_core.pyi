@@ -30,6 +30,9 @@ class RepulsionSettings(TypedDict):
     zeta: float
     exponent: float  # f_ab = (W(r)/W(dr))**exponent; the paper's eq. 8 is exponent 1
 
+class DensityDiffusionSettings(TypedDict):
+    delta: float  # Molteni-Colagrossi coefficient, 0 to 1
+
 class TimeStepSettings(TypedDict):
     # "two_evaluations" (rates re-evaluated at the corrected state; the default when absent)
     # or "one_evaluation" (half the cost; viscous <= 1/16, slight acoustic growth)
@@ -57,6 +60,7 @@ class PhysicsSettings(TypedDict):
     artificial_viscosity: ArtificialViscositySettings | None
     physical_viscosity: PhysicalViscositySettings | None
     repulsion: RepulsionSettings | None
+    density_diffusion: DensityDiffusionSettings | None  # absent or None: off
     time_step: TimeStepSettings
     duct_area: DuctAreaSettings | None  # absent or None: no duct
 
@@ -201,11 +205,22 @@ class Simulation:
     def advance(self, until: float, max_steps: int | None = None) -> int:
         """Step until ``time >= until`` (the last step is shortened to land on it) or until
         ``max_steps`` steps were taken. Returns the number of steps taken. Releases the GIL."""
+    def set_wall_force_gauge(self, gauge: float) -> None:
+        """Measure the pressure part of ``diagnostics()["wall_force"]`` from ``gauge`` (the
+        free-stream pressure of a body in a stream): a uniform pressure then gives exactly
+        no force whatever the particle layout. 0, the default, is the absolute pressure."""
+    def set_wall_mirror_offsets(self, offsets: npt.NDArray[np.float64]) -> None:
+        """(N, dim) offsets x_m - x_i from each particle to its mirror point in the body's
+        surface (read for wall particles only, in the current particle order): the viscous
+        terms then see the fluid velocity at x_m reflected about the surface."""
     def arrays(self) -> dict[str, npt.NDArray[np.generic]]:
         """Copies of the particle arrays: x, v, rho, e, p, c, m, h, kind, id, and ``zone``
         (int32: the index in ``zones`` of each zone particle, -1 outside zones)."""
     def diagnostics(self) -> dict[str, float | list[float]]:
         """Global sums: n_particles, mass, momentum (list of dim), kinetic_energy,
         internal_energy, total_energy, over fluid particles; ``domain_mass`` (the mass of
-        the fluid particles only) and ``zones``, a list of :class:`ZoneDiagnostics` in the
-        order of ``zones``."""
+        the fluid particles only), ``zones``, a list of :class:`ZoneDiagnostics` in the
+        order of ``zones``, and ``wall_force``: the force the fluid exerted on all wall
+        particles at the end of the last step, ``{"pressure", "viscous", "artificial"}``
+        each a list of dim (zero without walls), and ``wall_impulse``, its time integral since
+        the start in the same layout (differences over an interval give the mean force)."""

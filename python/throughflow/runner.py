@@ -93,6 +93,8 @@ def physics_settings(case: Case) -> dict[str, Any]:
         "physical_viscosity": physics.physical_viscosity.model_dump()
         if physics.physical_viscosity else None,
         "repulsion": physics.repulsion.model_dump() if physics.repulsion else None,
+        "density_diffusion": physics.density_diffusion.model_dump()
+        if physics.density_diffusion else None,
         "duct_area": None,  # set from the set-up's initial state (a nozzle's A(x))
         "time_step": {
             "scheme": step.scheme,
@@ -170,12 +172,17 @@ def run(
     settings["duct_area"] = initial.duct_area
     sim = _core.Simulation(dim, settings, initial.particles(), initial.domain,
                            thread_count or None, initial.zones or None)
+    if initial.wall_force_gauge is not None:
+        sim.set_wall_force_gauge(initial.wall_force_gauge)
+    if initial.wall_mirror_offsets is not None:
+        sim.set_wall_mirror_offsets(np.ascontiguousarray(initial.wall_mirror_offsets, float))
 
+    has_walls = bool(np.any(initial.kind == _core.kind_codes()["wall"]))
     writer = None
     if out_dir is not None:
         zone_names = tuple(zone["name"] for zone in initial.zones or [])
         writer = RunWriter(out_dir, case.to_dict(), dim, case.output.snapshots,
-                           case.output.paraview, zone_names)
+                           case.output.paraview, zone_names, walls=has_walls)
     result = RunResult(case=case, out_dir=Path(out_dir) if out_dir is not None else None,
                        time=sim.time, final={})
     snapshot_attrs = {"case": case.case.name, "version": throughflow.__version__}
@@ -186,7 +193,8 @@ def run(
     def record(index: int) -> None:
         arrays = sim.arrays()
         core_diagnostics = sim.diagnostics()
-        row = diagnostics_row(core_diagnostics, sim.time, sim.dt, sim.step_count, dim)
+        row = diagnostics_row(core_diagnostics, sim.time, sim.dt, sim.step_count, dim,
+                              walls=has_walls)
         result.diagnostics.append(row)
         result.core_diagnostics.append(core_diagnostics)
         if setup.snapshot_fields:

@@ -51,6 +51,13 @@ pub struct Repulsion {
     pub exponent: f64,
 }
 
+/// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DensityDiffusion {
+    /// The coefficient (0.1 is the usual choice).
+    pub delta: f64,
+}
+
 /// Largest stable viscous time-step coefficient (see `integrate::time_step`).
 pub const MAX_VISCOUS_COEFFICIENT: f64 = 1.0 / 16.0;
 
@@ -112,6 +119,8 @@ pub struct PhysicsSettings {
     pub artificial_viscosity: Option<ArtificialViscosity>,
     pub physical_viscosity: Option<PhysicalViscosity>,
     pub repulsion: Option<Repulsion>,
+    /// Beyond the paper: diffusion of particle-scale density noise.
+    pub density_diffusion: Option<DensityDiffusion>,
     pub time_step: TimeStepControl,
     /// Quasi-1D duct of varying cross-section (1D only); None for plain 1D/2D/3D flow.
     pub duct: Option<DuctArea>,
@@ -171,6 +180,13 @@ impl PhysicsSettings {
                 r.zeta >= 0.0 && r.exponent > 0.0 && r.zeta.is_finite() && r.exponent.is_finite(),
                 "physics.repulsion",
                 "zeta must be >= 0 and exponent > 0",
+            )?;
+        }
+        if let Some(d) = self.density_diffusion {
+            require(
+                d.delta >= 0.0 && d.delta <= 1.0,
+                "physics.density_diffusion.delta",
+                "must be in [0, 1] (0.1 is the usual value)",
             )?;
         }
         if let Some(duct) = &self.duct {

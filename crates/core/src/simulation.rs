@@ -8,13 +8,16 @@
 //! 5. rates pass;
 //! 6. correct velocity, density and energy; check the state; next time step from the rates.
 
+use std::collections::HashMap;
+
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
 use crate::boundary::conditions::{Condition, ConditionContext, ZoneParticleState};
 use crate::boundary::extrapolate::{interior_state, Interior, Scratch, Support};
 use crate::boundary::lifecycle::{self, Membership};
-use crate::boundary::wall::wall_states;
+use crate::boundary::wall::{wall_kernel_sums, wall_states};
+use crate::boundary::wall_force::{wall_force, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
 
 use crate::correction::BonetLok;
@@ -45,6 +48,21 @@ pub struct Simulation<const D: usize> {
     zones: Vec<Zone<D>>,
     /// Whether any wall particle exists (walls are never created or removed).
     has_walls: bool,
+    /// Each wall particle's density per unit kernel sum, rho_0 / S_0 at its first evaluation
+    /// (keyed by id: indices move when other particles are removed). See boundary/wall.rs.
+    wall_density_scale: HashMap<u64, f64>,
+    /// x_m - x_w: each wall particle's mirror point in the surface, by id (set-up given).
+    wall_mirror_offset: HashMap<u64, [f64; D]>,
+    /// The mirrored fluid velocity each wall particle shows the viscous terms (len n with
+    /// walls, rebuilt at every evaluation; empty without walls).
+    wall_viscous_velocity: Vec<[f64; D]>,
+    /// The pressure the wall force is measured from (boundary/wall_force.rs).
+    wall_force_gauge: f64,
+    /// The force on the walls from the last rates evaluation.
+    wall_force: WallForce<D>,
+    /// Its time integral since the start (each step adds dt times the force at its end), so
+    /// that the mean force over any interval between two outputs counts every step.
+    wall_impulse: WallForce<D>,
     /// The velocity each inflow zone's particles move with: the zone mean of what its
     /// condition set, so the zone translates as a block and keeps its particle spacing.
     zone_velocity: Vec<[f64; D]>,
@@ -111,6 +129,12 @@ impl<const D: usize> Simulation<D> {
             area: Vec::new(),
             area_slope: Vec::new(),
             has_walls,
+            wall_density_scale: HashMap::new(),
+            wall_mirror_offset: HashMap::new(),
+            wall_viscous_velocity: Vec::new(),
+            wall_force_gauge: 0.0,
+            wall_force: WallForce::default(),
+            wall_impulse: WallForce::default(),
             zone_velocity: vec![[0.0; D]; zones.len()],
             zones,
             membership,
@@ -163,6 +187,50 @@ impl<const D: usize> Simulation<D> {
     }
     pub fn time(&self) -> f64 {
         self.time
+    }
+    /// The force the fluid exerts on the wall particles at the last rates evaluation (the
+    /// end state of the last step; zero without walls). See `boundary::wall_force`.
+    pub fn wall_force(&self) -> WallForce<D> {
+        self.wall_force
+    }
+    /// Measure the wall force's pressure part from `gauge` (the free-stream pressure of a
+    /// body in a stream) from the next evaluation on; 0 (the default) is the absolute.
+    pub fn set_wall_force_gauge(&mut self, gauge: f64) -> Result<(), SimError> {
+        if !gauge.is_finite() {
+            return Err(SimError::InvalidInput(format!(
+                "the wall-force gauge pressure must be finite, not {gauge}"
+            )));
+        }
+        self.wall_force_gauge = gauge;
+        Ok(())
+    }
+    /// Give wall particles their mirror points in the body's surface: `offsets[i]` is
+    /// x_m - x_i for particle i in the current order (ignored for other kinds). The viscous
+    /// terms then see the fluid velocity reflected about the surface (boundary/wall.rs).
+    pub fn set_wall_mirror_offsets(&mut self, offsets: &[[f64; D]]) -> Result<(), SimError> {
+        let p = &self.particles;
+        if offsets.len() != p.len() {
+            return Err(SimError::InvalidInput(format!(
+                "wall mirror offsets: {} given for {} particles",
+                offsets.len(),
+                p.len()
+            )));
+        }
+        for (i, offset) in offsets.iter().enumerate() {
+            if p.kind[i] == ParticleKind::Wall {
+                if !offset.iter().all(|v| v.is_finite()) {
+                    return Err(SimError::InvalidInput(format!(
+                        "wall mirror offset of particle {i} is not finite"
+                    )));
+                }
+                self.wall_mirror_offset.insert(p.id[i], *offset);
+            }
+        }
+        Ok(())
+    }
+    /// The time integral of `wall_force` since the start.
+    pub fn wall_impulse(&self) -> WallForce<D> {
+        self.wall_impulse
     }
     pub fn step_count(&self) -> u64 {
         self.step_count
@@ -221,6 +289,9 @@ impl<const D: usize> Simulation<D> {
         }
         self.time += dt;
         self.step_count += 1;
+        if self.has_walls {
+            self.wall_impulse.add_scaled(&self.wall_force, dt);
+        }
         self.check_state()?;
         if !self.zones.is_empty() {
             lifecycle::apply(
@@ -316,14 +387,21 @@ impl<const D: usize> Simulation<D> {
             .duct
             .as_ref()
             .map(|_| (self.area.as_slice(), self.area_slope.as_slice()));
-        compute_rates(&RateInputs {
+        let inputs = RateInputs {
             particles: &self.particles,
             neighbors: &self.neighbors,
             sbox: &self.sbox,
             settings: &self.settings,
             correction,
             duct,
-        })
+            wall_viscous_velocity: self
+                .has_walls
+                .then_some(self.wall_viscous_velocity.as_slice()),
+        };
+        if self.has_walls {
+            self.wall_force = wall_force(&inputs, self.wall_force_gauge);
+        }
+        compute_rates(&inputs)
     }
 
     /// Set the state of every zone particle from its zone's condition, reading the interior
@@ -427,23 +505,35 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Wall particles take the state extrapolated from the fluid around them (boundary/wall.rs).
+    /// Wall particles take the energy and the (viscous) velocity extrapolated from the fluid
+    /// around them, and a density from their kernel sum relative to the initial layout's
+    /// (boundary/wall.rs).
     fn update_walls(&mut self) {
+        let (ids, mirrors) = (&self.particles.id, &self.wall_mirror_offset);
         let states = wall_states(
             &self.particles,
             &self.neighbors,
+            &self.search,
             &self.sbox,
-            &self.settings.gas,
+            |w| mirrors.get(&ids[w]).copied(),
         );
+        let sums = wall_kernel_sums(&self.particles, &self.neighbors, &self.sbox);
         let gas = self.settings.gas;
         let p = &mut self.particles;
-        for (i, state) in states.into_iter().enumerate() {
+        self.wall_viscous_velocity.resize(p.len(), [0.0; D]);
+        for (i, (state, sum)) in states.into_iter().zip(sums).enumerate() {
             if let Some(s) = state {
-                p.rho[i] = s.rho;
-                p.v[i] = s.v;
+                self.wall_viscous_velocity[i] = s.v;
                 p.e[i] = s.e;
-                p.p[i] = gas.pressure(s.rho, s.e);
-                p.c[i] = gas.sound_speed(s.rho, p.p[i]);
+            }
+            if let Some(sum) = sum {
+                let scale = *self
+                    .wall_density_scale
+                    .entry(p.id[i])
+                    .or_insert(p.rho[i] / sum);
+                p.rho[i] = scale * sum;
+                p.p[i] = gas.pressure(p.rho[i], p.e[i]);
+                p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
             }
         }
     }

@@ -52,6 +52,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         artificial_viscosity: None,
         physical_viscosity: None,
         repulsion: None,
+        density_diffusion: None,
         time_step: TimeStepControl::default(),
         duct: None,
     }

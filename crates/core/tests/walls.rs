@@ -90,3 +90,38 @@ fn gas_driven_into_a_wall_does_not_cross_it() {
         "wall pressure did not follow the fluid: {wall_max_p}"
     );
 }
+
+#[test]
+fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it() {
+    // The wall's density follows its kernel sum relative to the initial layout, so a fluid
+    // particle moving toward the wall meets a higher wall pressure: the restoring force the
+    // corrected pressure sum needs.
+    let (mut particles, sbox) = channel(20, 10, 4, 0.0);
+    // the first fluid row, column 7, thrown at the wall at the sound speed (c = 1)
+    let pushed = 4 * 20 + 7;
+    particles.v[pushed] = [0.0, -1.0];
+    let settings = common::settings(KernelCorrection::BonetLok);
+    let mut sim = Simulation::new(particles, settings, sbox).unwrap();
+    let p0 = sim.particles().p.clone();
+    sim.advance(0.01, None).unwrap(); // it moves about 0.2 dx
+    let p = sim.particles();
+    let below = 3 * 20 + 7; // the wall particle under it
+    let far = 3 * 20 + 17;
+    // its density (the kernel sum) rose, not only its energy (the fluid's, averaged)
+    assert!(
+        p.rho[below] > 1.003,
+        "wall density under the particle {}",
+        p.rho[below]
+    );
+    assert!(
+        p.p[below] > p0[below] * 1.005,
+        "wall pressure under the particle {} (was {})",
+        p.p[below],
+        p0[below]
+    );
+    assert!(
+        (p.p[far] / p0[far] - 1.0).abs() < 1e-6,
+        "far wall changed: {}",
+        p.p[far]
+    );
+}

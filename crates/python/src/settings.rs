@@ -6,8 +6,8 @@ use pyo3::types::PyDict;
 use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
-    ArtificialViscosity, KernelCorrection, PhysicalViscosity, PhysicsSettings, Repulsion,
-    SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch,
+    ArtificialViscosity, DensityDiffusion, KernelCorrection, PhysicalViscosity, PhysicsSettings,
+    Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch,
 };
 
 fn required<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -83,6 +83,13 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    let density_diffusion = optional_table(d, "density_diffusion")?
+        .map(|t| -> PyResult<_> {
+            Ok(DensityDiffusion {
+                delta: required(&t, "delta")?,
+            })
+        })
+        .transpose()?;
     let ts = optional_table(d, "time_step")?
         .ok_or_else(|| PyValueError::new_err("settings key 'time_step' is missing"))?;
     // Absent: two evaluations per step (the robust default).
@@ -125,6 +132,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         artificial_viscosity,
         physical_viscosity,
         repulsion,
+        density_diffusion,
         time_step,
         duct,
     };

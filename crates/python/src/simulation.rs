@@ -166,6 +166,41 @@ impl PySimulation {
         self.pool.current_num_threads()
     }
 
+    /// Measure the wall force's pressure part from `gauge` (see `_core.pyi`).
+    fn set_wall_force_gauge(&mut self, gauge: f64) -> PyResult<()> {
+        dispatch!(&mut self.sim, s => s.set_wall_force_gauge(gauge)).map_err(to_py_err)
+    }
+
+    /// Mirror points of the wall particles (see `_core.pyi`): an (N, dim) float64 array.
+    fn set_wall_mirror_offsets(
+        &mut self,
+        offsets: numpy::PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
+        let view = offsets.as_array();
+        let dim = self.dim();
+        if view.ncols() != dim {
+            return Err(PyValueError::new_err(format!(
+                "set_wall_mirror_offsets: the array has {} columns; the simulation is {dim}-dimensional",
+                view.ncols()
+            )));
+        }
+        macro_rules! set {
+            ($s:expr, $d:literal) => {{
+                let rows: Vec<[f64; $d]> = view
+                    .rows()
+                    .into_iter()
+                    .map(|r| std::array::from_fn(|k| r[k]))
+                    .collect();
+                $s.set_wall_mirror_offsets(&rows).map_err(to_py_err)
+            }};
+        }
+        match &mut self.sim {
+            AnySimulation::D1(s) => set!(s, 1),
+            AnySimulation::D2(s) => set!(s, 2),
+            AnySimulation::D3(s) => set!(s, 3),
+        }
+    }
+
     #[pyo3(signature = (until, max_steps=None))]
     fn advance(&mut self, py: Python<'_>, until: f64, max_steps: Option<u64>) -> PyResult<u64> {
         if !until.is_finite() {
@@ -209,6 +244,10 @@ impl PySimulation {
             d.set_item("internal_energy", sums.internal_energy)?;
             d.set_item("total_energy", sums.total_energy())?;
             d.set_item("domain_mass", sums.domain_mass)?;
+            // The force on the wall particles at the end of the last step, by model, and its
+            // time integral since the start (differences give interval-mean forces).
+            d.set_item("wall_force", force_dict(py, &s.wall_force())?)?;
+            d.set_item("wall_impulse", force_dict(py, &s.wall_impulse())?)?;
             let zones = PyList::empty(py);
             for (index, (zone, b)) in s.zones().iter().zip(s.budgets()).enumerate() {
                 let z = PyDict::new(py);
@@ -232,4 +271,16 @@ impl PySimulation {
         });
         Ok(d)
     }
+}
+
+/// {"pressure", "viscous", "artificial"}, each a list of D components.
+fn force_dict<'py, const D: usize>(
+    py: Python<'py>,
+    force: &throughflow_core::boundary::WallForce<D>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let f = PyDict::new(py);
+    f.set_item("pressure", force.pressure.to_vec())?;
+    f.set_item("viscous", force.viscous.to_vec())?;
+    f.set_item("artificial", force.artificial.to_vec())?;
+    Ok(f)
 }

@@ -4,7 +4,10 @@ Strict so that TOML types are taken as written: ``end = "0.2"`` is a string and 
 not a silently converted float. Extra keys are forbidden so a typo is an error, not a default.
 """
 
+from typing import Any
+
 from pydantic import BaseModel, ConfigDict
+from pydantic_core import PydanticKnownError
 
 
 class CaseModel(BaseModel):
@@ -18,3 +21,11 @@ class CaseModel(BaseModel):
         frozen=True,
         validate_default=True,
     )
+
+
+def whole_number(value: Any) -> Any:
+    """Before-validator of an integer ``Literal`` (``dimension: Literal[1, 2, 3]``), which
+    pydantic matches by equality even when strict: ``true`` and ``1.0`` would pass as 1."""
+    if isinstance(value, bool | float):
+        raise PydanticKnownError("int_type")
+    return value

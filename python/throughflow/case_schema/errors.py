@@ -38,11 +38,18 @@ class CaseError(ValueError):
         else:
             listed = " ".join(f"({i}) {_sentence(p.message)}" for i, p in enumerate(problems, 1))
             text = f"{source} has {len(problems)} problems: {listed}"
-        super().__init__(text)
+        # One paragraph even when a key the user wrote holds a line break (values are escaped
+        # already, by toml_literal).
+        super().__init__(text.translate(_LINE_BREAKS))
 
     @property
     def keys(self) -> list[str]:
         return [problem.key for problem in self.problems]
+
+
+# The characters str.splitlines breaks at, written as TOML escapes them.
+_LINE_BREAKS = {code: f"\\u{code:04x}" for code in (0x0A, 0x0B, 0x0C, 0x0D, 0x1C, 0x1D, 0x1E,
+                                                     0x85, 0x2028, 0x2029)}
 
 
 def _sentence(message: str) -> str:
@@ -146,10 +153,16 @@ def _describe(
     if kind in ("union_tag_invalid", "union_tag_not_found"):
         kinds = ", ".join(toml_literal(k) for k in sorted(setup_kinds))
         if kind == "union_tag_not_found":
-            return (f"missing key 'setup.kind': set setup.kind to the particle set-up, "
+            # pydantic stops at the missing tag, so a misspelt "kind" is not reported as unknown.
+            written = list(value) if isinstance(value, Mapping) else []
+            unknown = [f"'setup.{k}'" for k in written if f"setup.{k}" not in fields]
+            hint = (f" ({', '.join(unknown[:3])} {'is' if len(unknown) == 1 else 'are'} not a "
+                    f"key: a misspelling of it?)" if unknown else "")
+            return (f"missing key 'setup.kind'{hint}: set setup.kind to the particle set-up, "
                     f"one of {kinds}")
-        tag = str(ctx.get("tag", ""))
-        near = close_keys(tag, setup_kinds, limit=1)
+        # The value as written (pydantic's tag is its str(), which shows [1] as "[1]").
+        tag = value.get("kind", ctx.get("tag", "")) if isinstance(value, Mapping) else ""
+        near = close_keys(tag, setup_kinds, limit=1) if isinstance(tag, str) else []
         hint = f" (did you mean {toml_literal(near[0])}?)" if near else ""
         return (f"setup.kind = {toml_literal(tag)}{origin} is not a known set-up{hint}: "
                 f"set setup.kind to one of {kinds}")

@@ -1,6 +1,7 @@
 """Dotted keys of the schema: listing them (for "did you mean") and finding a key's field."""
 
 import difflib
+import re
 import types
 import typing
 from collections.abc import Iterable
@@ -51,7 +52,9 @@ def close_keys(key: str, known: Iterable[str], limit: int = 3) -> list[str]:
     alone, since a key is often right but in the wrong table ("physics.alfa" ->
     "physics.artificial_viscosity.alpha").
     """
-    known = sorted(set(known) - {key})
+    # The tables above ``key`` exist already, so they are never what was meant.
+    above = {key[:i] for i, char in enumerate(key) if char == "."}
+    known = sorted(set(known) - {key} - above)
     matches = difflib.get_close_matches(key, known, n=limit, cutoff=0.75)
     leaves = sorted({leaf(k) for k in known})
     for near_leaf in difflib.get_close_matches(leaf(key), leaves, n=limit, cutoff=0.6):
@@ -62,12 +65,29 @@ def close_keys(key: str, known: Iterable[str], limit: int = 3) -> list[str]:
     return matches[:limit]
 
 
+# How a TOML basic string writes the characters it may not hold as they are.
+_STRING_ESCAPES = {code: f"\\u{code:04x}"
+                   for code in (*range(0x20), 0x7F, 0x85, 0x2028, 0x2029)} | {
+    ord("\b"): "\\b", ord("\t"): "\\t", ord("\n"): "\\n", ord("\f"): "\\f", ord("\r"): "\\r",
+    ord('"'): '\\"', ord("\\"): "\\\\",
+}
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
 def toml_literal(value: object) -> str:
-    """How ``value`` reads in a TOML file, for messages (not a serializer: tables are elided)."""
+    """How ``value`` reads in a TOML file, for messages (not a serializer: tables are elided).
+
+    One line whatever the value holds: control characters are escaped as TOML escapes them."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return '"' + value.translate(_STRING_ESCAPES) + '"'
+    if isinstance(value, int) and value.bit_length() > 64:
+        # Beyond TOML's 64-bit integers: shortened (Python will not print over 4300 digits).
+        if value.bit_length() > 14_000:
+            return f"an integer of {value.bit_length()} bits"
+        digits = str(value)
+        return digits if len(digits) <= 30 else f"{digits[:6]}... ({len(digits)} digits)"
     if isinstance(value, float):
         if value != value:
             return "nan"
@@ -77,5 +97,11 @@ def toml_literal(value: object) -> str:
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(toml_literal(item) for item in value) + "]"
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{k} = {toml_literal(v)}" for k, v in value.items()) + "}"
+        return "{" + ", ".join(f"{toml_key(k)} = {toml_literal(v)}" for k, v in value.items()) + "}"
     return str(value)
+
+
+def toml_key(key: object) -> str:
+    """A key as TOML writes it: bare if it can be, else quoted (and so on one line)."""
+    key = str(key)
+    return key if _BARE_KEY.fullmatch(key) else toml_literal(key)

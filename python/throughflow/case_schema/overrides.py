@@ -33,7 +33,15 @@ def parse_override(text: str) -> tuple[str, Any]:
                                   f"--set table.key=value, e.g. --set time.end=0.1")],
             source="--set",
         )
-    return ".".join(part.strip() for part in parts), parse_value(raw_value.strip())
+    key = ".".join(part.strip() for part in parts)
+    try:
+        return key, parse_value(raw_value.strip())
+    except ValueError:  # an integer of over 4300 digits, which Python refuses to read
+        raise CaseError(
+            [Problem(key, f"--set {key}=... holds an integer too long to read: TOML integers "
+                          f"are 64-bit (-2^63 to 2^63 - 1), give {key} a shorter one")],
+            source="--set",
+        ) from None
 
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> tuple[dict, list[str]]:

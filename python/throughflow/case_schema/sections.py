@@ -4,11 +4,11 @@ Each field's ``description`` completes the sentence "set <key> to ..." and its f
 is what an error message proposes, so both are written to be read in an error.
 """
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import BeforeValidator, Field
 
-from throughflow.case_schema.base import CaseModel
+from throughflow.case_schema.base import CaseModel, whole_number
 
 
 class CaseInfo(CaseModel):
@@ -17,8 +17,8 @@ class CaseInfo(CaseModel):
     name: str = Field(min_length=1, description="a short name for the case", examples=["sod"])
     description: str = Field(default="", description="one line saying what the case shows",
                              examples=["Sod shock tube"])
-    dimension: Literal[1, 2, 3] = Field(description="the number of space dimensions",
-                                        examples=[1])
+    dimension: Annotated[Literal[1, 2, 3], BeforeValidator(whole_number)] = Field(
+        description="the number of space dimensions", examples=[1])
     units: str = Field(min_length=1,
                        description="the unit system all numbers are in (stated in every case)",
                        examples=["nondimensional"])
@@ -84,6 +84,16 @@ class Repulsion(CaseModel):
                             examples=[1.0])
 
 
+class DensityDiffusion(CaseModel):
+    """``[physics.density_diffusion]``: Molteni & Colagrossi's (2009) density diffusion
+    (beyond the paper): damps particle-scale density noise, which at low Mach number is a
+    large pressure noise."""
+
+    delta: float = Field(default=0.1, ge=0, le=1,
+                         description="the coefficient of the diffusion term (0.1 is usual)",
+                         examples=[0.1])
+
+
 class PhysicsSettings(CaseModel):
     """``[physics]``: which terms are on. An absent sub-table means that term is off."""
 
@@ -97,6 +107,7 @@ class PhysicsSettings(CaseModel):
     artificial_viscosity: ArtificialViscosity | None = None
     physical_viscosity: PhysicalViscosity | None = None
     repulsion: Repulsion | None = None
+    density_diffusion: DensityDiffusion | None = None
 
 
 class TimeStepSettings(CaseModel):

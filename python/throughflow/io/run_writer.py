@@ -46,7 +46,8 @@ class RunWriter:
     """The files of one run: created at the start, appended to at each output time."""
 
     def __init__(self, path: str | Path, case_tables: dict[str, Any], dim: int,
-                 snapshots: bool, paraview: bool, zone_names: tuple[str, ...] = ()):
+                 snapshots: bool, paraview: bool, zone_names: tuple[str, ...] = (),
+                 walls: bool = False):
         self.path = Path(path)
         self.path.mkdir(parents=True, exist_ok=True)
         self.dim = dim
@@ -54,7 +55,7 @@ class RunWriter:
         self.paraview = paraview
         self._remove_stale_outputs()
         self._write_case(case_tables)
-        self.series = SeriesWriter(self.path / run_dir.SERIES_FILE, dim, zone_names)
+        self.series = SeriesWriter(self.path / run_dir.SERIES_FILE, dim, zone_names, walls)
         self.pvd = PvdSeries(self.path / run_dir.PARAVIEW_DIR / run_dir.PVD_FILE) \
             if paraview else None
         self._snapshot_count = 0

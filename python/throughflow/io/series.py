@@ -14,21 +14,33 @@ AXES = "xyz"
 ZONE_FIELDS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone")
 
+# With walls: the force the fluid exerts on all wall particles, "wall_force_<part>_<axis>".
+WALL_FORCE_PARTS = ("pressure", "viscous", "artificial")
 
-def diagnostics_columns(dim: int, zone_names: tuple[str, ...] = ()) -> list[str]:
+
+def wall_force_columns(dim: int) -> list[str]:
+    return [f"wall_force_{part}_{axis}" for part in WALL_FORCE_PARTS for axis in AXES[:dim]]
+
+
+def diagnostics_columns(dim: int, zone_names: tuple[str, ...] = (),
+                        walls: bool = False) -> list[str]:
     columns = ["t", "dt", "step", "n_particles", "mass",
                *(f"momentum_{axis}" for axis in AXES[:dim]),
                "kinetic_energy", "internal_energy", "total_energy"]
     if zone_names:
         columns.append("domain_mass")
         columns += [f"{name}.{field}" for name in zone_names for field in ZONE_FIELDS]
+    if walls:
+        columns += wall_force_columns(dim)
     return columns
 
 
 def diagnostics_row(
-    diagnostics: dict[str, Any], time: float, dt: float, step: int, dim: int
+    diagnostics: dict[str, Any], time: float, dt: float, step: int, dim: int,
+    walls: bool = False,
 ) -> dict[str, float]:
-    """One CSV row from ``Simulation.diagnostics()`` plus the clock."""
+    """One CSV row from ``Simulation.diagnostics()`` plus the clock (with ``walls``, the
+    wall-force columns too)."""
     momentum = list(diagnostics["momentum"])
     row: dict[str, float] = {"t": time, "dt": dt, "step": step,
                              "n_particles": diagnostics["n_particles"],
@@ -42,18 +54,24 @@ def diagnostics_row(
         for zone in zones:
             for field in ZONE_FIELDS:
                 row[f"{zone['name']}.{field}"] = zone[field]
+    if walls:
+        force = diagnostics["wall_force"]
+        for part in WALL_FORCE_PARTS:
+            for i, axis in enumerate(AXES[:dim]):
+                row[f"wall_force_{part}_{axis}"] = force[part][i]
     return row
 
 
 class SeriesWriter:
     """Appends rows to the diagnostics CSV, flushing each so a killed run keeps its rows."""
 
-    def __init__(self, path: str | Path, dim: int, zone_names: tuple[str, ...] = ()):
+    def __init__(self, path: str | Path, dim: int, zone_names: tuple[str, ...] = (),
+                 walls: bool = False):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file: TextIO = self.path.open("w", newline="", encoding="utf-8")
         self._writer = csv.DictWriter(self._file,
-                                      fieldnames=diagnostics_columns(dim, zone_names))
+                                      fieldnames=diagnostics_columns(dim, zone_names, walls))
         self._writer.writeheader()
         self._file.flush()
 

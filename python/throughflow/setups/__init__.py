@@ -6,6 +6,7 @@ To add one: write a module with a params model (``kind: Literal["<name>"]``), ``
 
 from throughflow.setups import (
     acoustic_wave,
+    cylinder,
     nozzle,
     periodic_box,
     pulse_1d,
@@ -21,6 +22,7 @@ SETUPS: dict[str, Setup] = {
     "shear_wave": shear_wave.SETUP,
     "pulse_1d": pulse_1d.SETUP,
     "nozzle": nozzle.SETUP,
+    "cylinder": cylinder.SETUP,
 }
 
 __all__ = ["SETUPS", "InitialState", "Setup"]

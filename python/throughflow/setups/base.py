@@ -44,6 +44,12 @@ class InitialState:
     # A quasi-1D duct as a ``_core.DuctAreaSettings`` dict (None: no duct). With a duct the
     # particle ``rho`` is the linear density rho A and masses are per unit length.
     duct_area: dict[str, Any] | None = None
+    # The pressure the force on wall particles is measured from (the free stream's; None:
+    # the absolute pressure). See ``_core.Simulation.set_wall_force_gauge``.
+    wall_force_gauge: float | None = None
+    # (N, dim) offsets from each wall particle to its mirror point in the body's surface (the
+    # viscous terms then reflect the fluid velocity about it); None: Shepard-averaged walls.
+    wall_mirror_offsets: FloatArray | None = None
 
     def __post_init__(self) -> None:
         # A set-up bug caught here reads better than a shape error from Rust.

@@ -7,6 +7,15 @@
 //! do not reach any fluid particle (the support is 2h), so this only decides what they carry
 //! when they move closer, and it keeps them at the boundary state rather than at a stale or
 //! far-extrapolated one.
+//!
+//! The same fallback takes a zone particle whose interior support is too thin to
+//! extrapolate from safely: in 2D a particle deep in the zone sees only a sliver of the
+//! interior (a column or two of fluid particles at the edge of its support), and a linear
+//! fit through it multiplies the particles' noise by a large factor. The factor is the sum
+//! of the weights' magnitudes (the Lebesgue constant of the fit; 1 for an interpolation
+//! inside a full support); above `MAX_AMPLIFICATION` the face state is used. In 1D the
+//! deepest particles that still have two interior neighbours extrapolate with a factor of 5
+//! (h = 1.7 dx), which stays allowed.
 
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
@@ -15,6 +24,9 @@ use crate::correction::{rkpm_weights, RkpmSample};
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
 use crate::vector::Vector;
+
+/// The largest sum of |weight| an extrapolation may have before the face state is used.
+pub const MAX_AMPLIFICATION: f64 = 6.0;
 
 /// The interior state evaluated at a zone particle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,7 +115,9 @@ pub fn interior_state<const D: usize>(
         });
         scratch.indices.push(b);
     }
-    if rkpm_weights(&scratch.samples, &mut scratch.weights).is_ok() {
+    if rkpm_weights(&scratch.samples, &mut scratch.weights).is_ok()
+        && amplification(&scratch.weights) <= MAX_AMPLIFICATION
+    {
         let state = combine(particles, &scratch.indices, &scratch.weights, area);
         if is_physical(&state) {
             return (Some(state), Support::AtParticle);
@@ -137,6 +151,11 @@ pub fn interior_state<const D: usize>(
         }
     }
     (None, Support::None)
+}
+
+/// How much the fit can multiply noise in the samples: sum |w|.
+fn amplification(weights: &[f64]) -> f64 {
+    weights.iter().map(|w| w.abs()).sum()
 }
 
 /// A linear extrapolation from a thin or ragged support can overshoot into negative

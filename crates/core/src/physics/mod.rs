@@ -6,6 +6,7 @@
 
 pub mod artificial_viscosity;
 pub mod continuity;
+pub mod density_diffusion;
 pub mod duct;
 pub mod physical_viscosity;
 pub mod pressure;

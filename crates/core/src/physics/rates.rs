@@ -13,7 +13,7 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 
 use crate::correction::BonetLok;
 use crate::kernel::CubicSpline;
-use crate::particles::Particles;
+use crate::particles::{ParticleKind, Particles};
 use crate::physics::continuity::density_rate;
 use crate::physics::pressure::pressure_factor;
 use crate::physics::repulsion::local_spacing;
@@ -30,6 +30,10 @@ pub struct RateInputs<'a, const D: usize> {
     pub correction: Option<&'a BonetLok<D>>,
     /// (A, dA/dx) per particle for a quasi-1D duct: `rho` is then sigma = rho A, `p` is p A.
     pub duct: Option<(&'a [f64], &'a [f64])>,
+    /// With walls: the velocity each wall particle shows in the viscous terms (the fluid's
+    /// mirrored, for no slip; boundary/wall.rs), indexed like the particles. Continuity and
+    /// the pressure work see the wall's own velocity (the body's).
+    pub wall_viscous_velocity: Option<&'a [Vector<D>]>,
 }
 
 /// Rates of one particle.
@@ -70,7 +74,7 @@ pub fn compute_rates<const D: usize>(inputs: &RateInputs<'_, D>) -> Vec<Rate<D>>
 fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
     let p = inputs.particles;
     let settings = inputs.settings;
-    let (xa, ua, rho_a, pa, ca, ha) = (&p.x[a], &p.v[a], p.rho[a], p.p[a], p.c[a], p.h[a]);
+    let (ua, rho_a, pa, ca, ha) = (&p.v[a], p.rho[a], p.p[a], p.c[a], p.h[a]);
     let spacing_a = local_spacing::<D>(p.volume(a));
     let mut rate = Rate::<D>::default();
 
@@ -86,41 +90,18 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
 
     for &b in inputs.neighbors.neighbors(a) {
         let b = b as usize;
-        let dx = inputs.sbox.displacement(xa, &p.x[b]);
-        let r2 = norm_squared(&dx);
-        let r = r2.sqrt();
-        let h = 0.5 * (ha + p.h[b]);
-        let raw_grad = CubicSpline::<D>::gradient(&dx, r, h);
-        let grad = match inputs.correction {
-            Some(corr) => corr.corrected_gradient(a, CubicSpline::<D>::value(r, h), &raw_grad),
-            None => raw_grad,
-        };
-        let (rho_b, mb) = (p.rho[b], p.m[b]);
-        let mut du = *ua;
+        let pair = pair_terms(inputs, a, spacing_a, b);
+        let mb = p.m[b];
+        rate.drho += density_rate(rho_a, mb / p.rho[b], pair.du_dot_grad) + pair.density_diffusion;
+        let factor = pair.total();
         for k in 0..D {
-            du[k] -= p.v[b][k];
+            rate.dv[k] -= mb * factor * pair.grad[k];
         }
-        let du_dot_grad = dot(&du, &grad);
-        let du_dot_dx = dot(&du, &dx);
-
-        rate.drho += density_rate(rho_a, mb / rho_b, du_dot_grad);
-
-        let mut pair = pressure_factor(pa, rho_a, p.p[b], rho_b);
-        if let Some(rep) = settings.repulsion {
-            let spacing = 0.5 * (spacing_a + local_spacing::<D>(p.volume(b)));
-            pair *= 1.0 + rep.relative_strength::<D>(r, h, spacing);
+        rate.de += 0.5 * mb * factor * pair.du_dot_grad;
+        if let Some(correction) = pair.wall_viscous_correction {
+            // the viscous work against the wall's mirrored velocity, not its own
+            rate.de += 0.5 * mb * correction;
         }
-        if let Some(av) = settings.artificial_viscosity {
-            let strength = 0.5 * (p.alpha[a] + p.alpha[b]) / av.alpha;
-            pair += strength * av.pi(h, 0.5 * (ca + p.c[b]), 0.5 * (rho_a + rho_b), du_dot_dx, r2);
-        }
-        if let Some(visc) = settings.physical_viscosity {
-            pair += visc.pi(D, h, rho_a, rho_b, du_dot_dx, r2);
-        }
-        for k in 0..D {
-            rate.dv[k] -= mb * pair * grad[k];
-        }
-        rate.de += 0.5 * mb * pair * du_dot_grad;
     }
     if let Some(switch) = settings
         .artificial_viscosity
@@ -138,4 +119,110 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
         rate.de -= source * ua[0];
     }
     rate
+}
+
+/// What one pair (a, b) contributes, split by model so that the wall force can report its
+/// pressure and viscous parts: D u_a/Dt gets -m_b (pressure + artificial + viscous) grad.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PairTerms<const D: usize> {
+    /// The (corrected) kernel gradient with respect to x_a.
+    pub grad: Vector<D>,
+    pub du_dot_grad: f64,
+    /// p_a/rho_a^2 + p_b/rho_b^2, times (1 + the repulsive strength) when that term is on.
+    pub pressure: f64,
+    pub artificial: f64,
+    pub viscous: f64,
+    /// With b a wall particle: (artificial + viscous) times the difference between the
+    /// mirrored and the own-velocity du . grad, which the energy rate adds.
+    pub wall_viscous_correction: Option<f64>,
+    /// The density-diffusion contribution to D rho_a/Dt (0 when off).
+    pub density_diffusion: f64,
+}
+
+impl<const D: usize> PairTerms<D> {
+    #[inline(always)]
+    pub fn total(&self) -> f64 {
+        self.pressure + self.artificial + self.viscous
+    }
+}
+
+/// The pair terms of a and b; `spacing_a` is a's local spacing (for the repulsion).
+#[inline(always)]
+pub(crate) fn pair_terms<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    a: usize,
+    spacing_a: f64,
+    b: usize,
+) -> PairTerms<D> {
+    let p = inputs.particles;
+    let settings = inputs.settings;
+    let dx = inputs.sbox.displacement(&p.x[a], &p.x[b]);
+    let r2 = norm_squared(&dx);
+    let r = r2.sqrt();
+    let h = 0.5 * (p.h[a] + p.h[b]);
+    let raw_grad = CubicSpline::<D>::gradient(&dx, r, h);
+    let grad = match inputs.correction {
+        Some(corr) => corr.corrected_gradient(a, CubicSpline::<D>::value(r, h), &raw_grad),
+        None => raw_grad,
+    };
+    let (rho_a, rho_b) = (p.rho[a], p.rho[b]);
+    let mut du = p.v[a];
+    for k in 0..D {
+        du[k] -= p.v[b][k];
+    }
+    let du_dot_grad = dot(&du, &grad);
+    // The viscous terms see a wall particle's mirrored velocity (no slip).
+    let mirrored = inputs
+        .wall_viscous_velocity
+        .filter(|_| p.kind[b] == ParticleKind::Wall)
+        .map(|velocity| {
+            let mut du = p.v[a];
+            for k in 0..D {
+                du[k] -= velocity[b][k];
+            }
+            du
+        });
+    let du_viscous = mirrored.unwrap_or(du);
+    let du_dot_dx = dot(&du_viscous, &dx);
+    let mut pressure = pressure_factor(p.p[a], rho_a, p.p[b], rho_b);
+    if let Some(rep) = settings.repulsion {
+        let spacing = 0.5 * (spacing_a + local_spacing::<D>(p.volume(b)));
+        pressure *= 1.0 + rep.relative_strength::<D>(r, h, spacing);
+    }
+    let artificial = settings.artificial_viscosity.map_or(0.0, |av| {
+        let strength = 0.5 * (p.alpha[a] + p.alpha[b]) / av.alpha;
+        strength
+            * av.pi(
+                h,
+                0.5 * (p.c[a] + p.c[b]),
+                0.5 * (rho_a + rho_b),
+                du_dot_dx,
+                r2,
+            )
+    });
+    let viscous = settings
+        .physical_viscosity
+        .map_or(0.0, |visc| visc.pi(D, h, rho_a, rho_b, du_dot_dx, r2));
+    let density_diffusion = match settings.density_diffusion {
+        Some(diffusion) => diffusion.rate(
+            h,
+            0.5 * (p.c[a] + p.c[b]),
+            rho_a - rho_b,
+            p.m[b] / rho_b,
+            dot(&dx, &raw_grad),
+            r2,
+        ),
+        _ => 0.0,
+    };
+    let wall_viscous_correction =
+        mirrored.map(|du| (artificial + viscous) * (dot(&du, &grad) - du_dot_grad));
+    PairTerms {
+        grad,
+        du_dot_grad,
+        pressure,
+        artificial,
+        viscous,
+        wall_viscous_correction,
+        density_diffusion,
+    }
 }

@@ -1,0 +1,104 @@
+//! The force the fluid exerts on the wall particles (a body's drag and lift).
+//!
+//! It is measured from the same pair terms the fluid feels (physics/rates.rs): a fluid
+//! particle a next to wall particles b gets D u_a/Dt contributions
+//! -sum_b m_b Pi_ab grad W~_ab, so the body receives the reaction
+//! F = sum_a m_a sum_{b in walls} m_b Pi_ab grad W~_ab,
+//! split into the pressure part (the pressure factor, with the repulsive term when it is
+//! on), the physical viscous part (eq. 7) and the artificial viscous part.
+//!
+//! Gauge: a uniform pressure exerts no net force on a closed body, but the discrete sum
+//! over an irregular layout (rings blended into a lattice) does not cancel exactly; at low
+//! Mach number the pressure is ~2 / (gamma M^2) times the dynamic pressure (143 at M = 0.1),
+//! so a cancellation error of 3e-4 would be 5% of the drag. The pressure part is therefore
+//! summed with p - p_gauge in the pressure factor (the repulsive term keeps the absolute
+//! pressure it acts with): the force is the same in the continuum for any gauge, and with
+//! the free-stream pressure as the gauge the error is that small factor times the
+//! pressure *variations* only. With the
+//! Bonet-Lok gradient this is the momentum the fluid loses to the walls each unit of time,
+//! which is the force the paper's momentum balance puts on the body. Zone particles take
+//! part as the fluid does (a body inside a zone is allowed, though unusual).
+//!
+//! Summed per particle in parallel and then over particles in index order, so the force is
+//! bitwise the same for any thread count.
+
+use rayon::prelude::*;
+
+use crate::particles::ParticleKind;
+use crate::physics::rates::{pair_terms, RateInputs};
+use crate::physics::repulsion::local_spacing;
+use crate::vector::Vector;
+
+/// The force on all wall particles, by model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallForce<const D: usize> {
+    /// Pressure (with the repulsive term when it is on).
+    pub pressure: Vector<D>,
+    /// Physical viscosity, eq. 7.
+    pub viscous: Vector<D>,
+    /// Artificial viscosity (zero when it is off).
+    pub artificial: Vector<D>,
+}
+
+impl<const D: usize> Default for WallForce<D> {
+    fn default() -> Self {
+        Self {
+            pressure: [0.0; D],
+            viscous: [0.0; D],
+            artificial: [0.0; D],
+        }
+    }
+}
+
+impl<const D: usize> WallForce<D> {
+    pub fn total(&self) -> Vector<D> {
+        std::array::from_fn(|k| self.pressure[k] + self.viscous[k] + self.artificial[k])
+    }
+
+    /// self += scale * other.
+    pub fn add_scaled(&mut self, other: &Self, scale: f64) {
+        for k in 0..D {
+            self.pressure[k] += scale * other.pressure[k];
+            self.viscous[k] += scale * other.viscous[k];
+            self.artificial[k] += scale * other.artificial[k];
+        }
+    }
+}
+
+/// The force on the walls from the pair terms of the current state and neighbour lists,
+/// with the pressure measured from `gauge` (see the module notes; 0 for the absolute).
+pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> WallForce<D> {
+    let p = inputs.particles;
+    let per_particle: Vec<WallForce<D>> = (0..p.len())
+        .into_par_iter()
+        .map(|a| {
+            let mut force = WallForce::default();
+            if !p.kind[a].has_rates() {
+                return force;
+            }
+            let spacing_a = local_spacing::<D>(p.volume(a));
+            for &b in inputs.neighbors.neighbors(a) {
+                let b = b as usize;
+                if p.kind[b] != ParticleKind::Wall {
+                    continue;
+                }
+                let pair = pair_terms(inputs, a, spacing_a, b);
+                let mass = p.m[a] * p.m[b];
+                let gauged = pair.pressure
+                    - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
+                for k in 0..D {
+                    let g = mass * pair.grad[k];
+                    force.pressure[k] += gauged * g;
+                    force.viscous[k] += pair.viscous * g;
+                    force.artificial[k] += pair.artificial * g;
+                }
+            }
+            force
+        })
+        .collect();
+    let mut total = WallForce::default();
+    for f in &per_particle {
+        total.add_scaled(f, 1.0);
+    }
+    total
+}

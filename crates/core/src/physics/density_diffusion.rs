@@ -1,0 +1,52 @@
+//! Density diffusion (Molteni & Colagrossi 2009, the "delta-SPH" term; beyond the paper):
+//! D rho_a/Dt += delta h c_ab 2 sum_b V_b (rho_a - rho_b) (x_a - x_b) . grad W_ab / (r^2 + eta^2),
+//! i.e. delta h c times an SPH Laplacian of the density (plain kernel gradient; note
+//! (x_a - x_b) . grad W_ab < 0, so a density peak decays).
+//!
+//! Why: the continuity equation carries particle-scale density noise along without damping
+//! it. Where the particles are disordered (the ring-lattice blend around a body, a wake)
+//! the noise grows into a pressure checkerboard; at low Mach number a 1% density noise is a
+//! pressure noise of ~1.4 dynamic pressures at M = 0.1, which swamps the surface pressure.
+//! The term is a numerical diffusion of O(delta h c dx^2 / h^2) that vanishes for linear
+//! density fields, conserves mass exactly (masses never change), and is switched on with
+//! `[physics.density_diffusion]`. Wall particles take part as neighbours (their density
+//! follows the fluid's by their own continuity, boundary/wall.rs), so a fluid particle next
+//! to a wall has a full support; without them the one-sided sum would turn a density
+//! gradient normal to the wall into a spurious source. Walls themselves get no diffusion.
+
+use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
+use crate::settings::DensityDiffusion;
+
+impl DensityDiffusion {
+    /// The pair's contribution to D rho_a/Dt: `density_difference` = rho_a - rho_b,
+    /// `dx_dot_grad` = (x_a - x_b) . grad W_ab (plain gradient), `c` the pair's mean sound
+    /// speed, `volume_b` = m_b / rho_b.
+    #[inline]
+    pub fn rate(
+        &self,
+        h: f64,
+        c: f64,
+        density_difference: f64,
+        volume_b: f64,
+        dx_dot_grad: f64,
+        r_squared: f64,
+    ) -> f64 {
+        2.0 * self.delta * h * c * volume_b * density_difference * dx_dot_grad
+            / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_denser_particle_loses_density_to_its_neighbour() {
+        let d = DensityDiffusion { delta: 0.1 };
+        // a at x = 0 denser than b at x = -0.5 (dx = x_a - x_b = 0.5, grad W_ab along -dx)
+        let dx_dot_grad = -0.3;
+        assert!(d.rate(1.0, 1.0, 0.1, 1.0, dx_dot_grad, 0.25) < 0.0);
+        assert!(d.rate(1.0, 1.0, -0.1, 1.0, dx_dot_grad, 0.25) > 0.0);
+        assert_eq!(d.rate(1.0, 1.0, 0.0, 1.0, dx_dot_grad, 0.25), 0.0);
+    }
+}

@@ -1,0 +1,160 @@
+//! The force on wall particles (boundary::wall_force) against analytic pressure fields on a
+//! disk of wall rings surrounded by fluid rings, the cylinder case's layout: a uniform
+//! pressure gives no net force, a linear one the buoyancy-like -grad p times the body's area.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use throughflow_core::boundary::wall_force::{wall_force, WallForce};
+use throughflow_core::correction::BonetLok;
+use throughflow_core::physics::RateInputs;
+use throughflow_core::settings::{KernelCorrection, PhysicalViscosity};
+use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox};
+use throughflow_neighbors::brute_force_neighbor_list;
+
+const GAMMA: f64 = 1.4;
+const RADIUS: f64 = 0.5;
+const DX: f64 = 0.05;
+
+/// Rings at r = R -+ (k + 1/2) dx: `wall` inside, `fluid` outside, staggered by half a
+/// spacing ring to ring, each with an even count (mirror-symmetric about both axes); each
+/// particle's pressure from `pressure(x, y)`, density 1, at rest.
+fn disk(wall: usize, fluid: usize, pressure: impl Fn(f64, f64) -> f64) -> Particles<2> {
+    let mut p = Particles::new();
+    let mut ring = |r: f64, k: usize, kind: ParticleKind| {
+        let n = 2 * (PI * r / DX).round() as usize;
+        for i in 0..n {
+            let t = 2.0 * PI * (i as f64 + 0.5 * (k % 2) as f64) / n as f64;
+            let x = [r * t.cos(), r * t.sin()];
+            p.push(ParticleInit {
+                x,
+                v: [0.0, 0.0],
+                rho: 1.0,
+                e: pressure(x[0], x[1]) / (GAMMA - 1.0),
+                m: 2.0 * PI * r * DX / n as f64,
+                h: 2.0 * DX,
+                kind,
+            });
+        }
+    };
+    for k in 0..wall {
+        ring(RADIUS - (k as f64 + 0.5) * DX, k + 1, ParticleKind::Wall);
+    }
+    for k in 0..fluid {
+        ring(RADIUS + (k as f64 + 0.5) * DX, k, ParticleKind::Fluid);
+    }
+    for i in 0..p.len() {
+        p.p[i] = (GAMMA - 1.0) * p.rho[i] * p.e[i];
+        p.c[i] = (GAMMA * p.p[i] / p.rho[i]).sqrt();
+    }
+    p
+}
+
+fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) -> WallForce<2> {
+    let sbox = SearchBox::new([0.0, 0.0], [0.0, 0.0], [false, false]).unwrap();
+    let radii: Vec<f64> = particles.h.iter().map(|h| 2.0 * h).collect();
+    let neighbors = brute_force_neighbor_list(&sbox, &particles.x, &radii).unwrap();
+    let mut settings = common::settings(correction);
+    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    let mut bonet_lok = BonetLok::default();
+    let kinds = &particles.kind;
+    bonet_lok.compute(particles, &neighbors, &sbox, |i| kinds[i].has_rates());
+    wall_force(
+        &RateInputs {
+            particles,
+            neighbors: &neighbors,
+            sbox: &sbox,
+            settings: &settings,
+            correction: (correction == KernelCorrection::BonetLok).then_some(&bonet_lok),
+            duct: None,
+            wall_viscous_velocity: None,
+        },
+        gauge,
+    )
+}
+
+#[test]
+fn uniform_pressure_gives_no_net_force() {
+    for correction in [KernelCorrection::None, KernelCorrection::BonetLok] {
+        let f = force_on(&disk(4, 8, |_, _| 1.0), correction, 0.0);
+        let scale = 1.0 * 2.0 * RADIUS; // p D: the force on one side
+        let net = f.total();
+        assert!(
+            net[0].abs() < 1e-12 * scale && net[1].abs() < 1e-12 * scale,
+            "{correction:?}: net force {net:?} from a uniform pressure"
+        );
+        // At rest there is no viscous force.
+        assert_eq!(f.viscous, [0.0, 0.0]);
+    }
+}
+
+#[test]
+fn linear_pressure_gives_the_buoyancy_force() {
+    // p = p0 + G x: the body feels -G pi R^2 along x (Archimedes), nothing along y.
+    let gradient = 0.3;
+    let particles = disk(4, 8, |x, _| 2.0 + gradient * x);
+    let exact = -gradient * PI * RADIUS * RADIUS;
+    let f = force_on(&particles, KernelCorrection::BonetLok, 0.0);
+    let error = (f.pressure[0] - exact).abs() / exact.abs();
+    println!(
+        "buoyancy {} against {exact}: {:.3}% off",
+        f.pressure[0],
+        100.0 * error
+    );
+    assert!(
+        error < 0.005,
+        "buoyancy {} against {exact} ({:.2}% off)",
+        f.pressure[0],
+        100.0 * error
+    );
+    assert!(f.pressure[1].abs() < 1e-12, "lift {}", f.pressure[1]);
+}
+
+#[test]
+fn a_moving_fluid_drags_the_body_along() {
+    // Fluid moving at +U past a wall at rest: the viscous force on the wall points along +x.
+    let mut particles = disk(4, 8, |_, _| 1.0);
+    for i in 0..particles.len() {
+        if particles.kind[i] == ParticleKind::Fluid {
+            particles.v[i] = [0.1, 0.0];
+        }
+    }
+    let f = force_on(&particles, KernelCorrection::BonetLok, 0.0);
+    assert!(f.viscous[0] > 0.0, "viscous force {:?}", f.viscous);
+    assert!(f.viscous[1].abs() < 1e-12 * f.viscous[0]);
+}
+
+#[test]
+fn the_gauge_removes_the_uniform_part_on_an_irregular_layout() {
+    // Rings with odd counts are not symmetric front to back: a uniform pressure leaves a
+    // cancellation error, which measuring the pressure from itself removes exactly.
+    let mut particles = disk(4, 8, |_, _| 1.0);
+    for i in 0..particles.len() {
+        let t = i as f64 * 0.7;
+        particles.x[i][0] += 0.05 * DX * t.sin();
+        particles.x[i][1] += 0.05 * DX * t.cos();
+    }
+    let absolute = force_on(&particles, KernelCorrection::BonetLok, 0.0);
+    assert!(
+        absolute.pressure[0].abs() > 1e-8,
+        "the layout should not cancel: {absolute:?}"
+    );
+    let gauged = force_on(&particles, KernelCorrection::BonetLok, 1.0);
+    assert_eq!(gauged.pressure, [0.0, 0.0]);
+    // A linear field on top: the gauge leaves the buoyancy as it was.
+    let gradient = 0.3;
+    let mut linear = particles.clone();
+    for i in 0..linear.len() {
+        let p = 2.0 + gradient * linear.x[i][0];
+        linear.e[i] = p / (GAMMA - 1.0);
+        linear.p[i] = p;
+    }
+    let exact = -gradient * PI * RADIUS * RADIUS;
+    let f = force_on(&linear, KernelCorrection::BonetLok, 2.0);
+    assert!(
+        (f.pressure[0] - exact).abs() < 0.005 * exact.abs(),
+        "{} against {exact}",
+        f.pressure[0]
+    );
+}

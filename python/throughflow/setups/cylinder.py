@@ -1,0 +1,262 @@
+"""Two-dimensional flow past a circular cylinder (paper section 6.2, Figs. 6-9; issue 5).
+
+Geometry (the paper's figure is lost; the issue fixes it): a cylinder of diameter D at the
+origin, the inflow face at x = ``inflow_x``, the outflow face at x = ``outflow_x``, periodic
+top and bottom at y = +-``width`` / 2. Particles from
+:func:`throughflow.geometry.cylinder.cylinder_particles`: wall rings inside the body
+(enough to cover the kernel support), fluid rings next to it blended into a lattice.
+
+Units: D, the inlet velocity U and the inlet density rho are the setup's ``diameter``,
+``velocity``, ``density``; the gas constant is ``[gas] gas_constant``. The inlet temperature
+follows from the Mach number, T = (U / M)^2 / (gamma R), and the pressure p = rho R T.
+The Reynolds number is rho U D / mu with mu from ``[physics.physical_viscosity]``.
+
+Spacing: the lattice spacing dx_x tiles the domain [inflow_x, outflow_x] exactly (the
+nearest to ``spacing_ratio`` D), and each zone is the smallest whole multiple of dx_x that
+covers the support 2h, so a particle born one zone length upstream lands on the lattice
+(the zone then keeps the lattice's rows, graded or not). The rings use the same spacing.
+
+Boundaries (``boundaries``): "prescribed" (paper set-up (a): u and T at the inlet, p at the
+outlet, the outlet's density and velocity the particles' own or extrapolated), "giles"
+(set-up (b): Giles non-reflecting inlet and outlet about the inlet state), or
+"partially_reflecting" (Giles inlet, Poinsot-Lele outlet with ``sigma``).
+
+Start: impulsive, the whole fluid at the inlet state; the start-up transient leaves through
+the zones. The summary's time averages (cp(theta), the recirculation length, the separation
+angle, Cd) are over outputs with t >= ``average_from`` (in D / U); see
+``setups/cylinder_measures.py``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from pydantic import Field
+
+from throughflow.case_schema.base import CaseModel
+from throughflow.case_schema.errors import Problem
+from throughflow.geometry.cylinder import CylinderParticles, cylinder_particles
+from throughflow.setups.base import InitialState, Setup, internal_energy, kind_codes
+
+if TYPE_CHECKING:
+    from throughflow.case import Case
+
+
+class CylinderParams(CaseModel):
+    kind: Literal["cylinder"]
+    diameter: float = Field(default=1.0, gt=0, description="the cylinder diameter D",
+                            examples=[1.0])
+    velocity: float = Field(default=1.0, gt=0, description="the inlet velocity U (along +x)",
+                            examples=[1.0])
+    density: float = Field(default=1.0, gt=0, description="the inlet density rho",
+                           examples=[1.0])
+    mach: float = Field(default=0.1, gt=0, lt=0.5,
+                        description="the inlet Mach number U / a (low: a nearly "
+                                    "incompressible flow)", examples=[0.1])
+    inflow_x: float = Field(default=-5.0, lt=0,
+                            description="the x of the inflow face, in D (upstream: < 0)",
+                            examples=[-5.0])
+    outflow_x: float = Field(default=10.0, gt=0,
+                             description="the x of the outflow face, in D (downstream: > 0)",
+                             examples=[10.0])
+    width: float = Field(default=8.0, gt=0,
+                         description="the periodic width in y, in D (y from -width/2 to "
+                                     "width/2)", examples=[8.0])
+    spacing_ratio: float = Field(default=0.11, gt=0, le=0.25,
+                                 description="the particle spacing dx / D", examples=[0.11])
+    smoothing_ratio: float = Field(default=2.0, ge=1.5,
+                                   description="h / dx (2D needs about 2)", examples=[2.0])
+    boundaries: Literal["prescribed", "giles", "partially_reflecting"] = Field(
+        default="giles",
+        description='the zone conditions: "prescribed" (u, T in; p out: the paper\'s set-up '
+                    '(a)), "giles" (non-reflecting in and out: set-up (b)) or '
+                    '"partially_reflecting" (Giles in, Poinsot-Lele out)',
+        examples=["giles"])
+    sigma: float = Field(default=0.25, ge=0,
+                         description='the outlet relaxation coefficient of '
+                                     '"partially_reflecting"', examples=[0.25])
+    outflow_others: Literal["evolved", "extrapolated"] = Field(
+        default="extrapolated",
+        description='with "prescribed": the outlet particles\' density and velocity, their '
+                    'own ("evolved", the paper) or RKPM-extrapolated from the interior',
+        examples=["extrapolated"])
+    wall_velocity: Literal["shepard", "mirror"] = Field(
+        default="shepard",
+        description='the fluid velocity the wall particles reflect in the viscous terms: '
+                    '"shepard" (the Shepard average around each wall particle, Adami et al.) '
+                    'or "mirror" (first-order RKPM at its mirror point in the surface)',
+        examples=["shepard"])
+    average_from: float = Field(default=60.0, ge=0,
+                                description="the time (in D / U) from which the summary "
+                                            "averages cp, Cd and the wake", examples=[60.0])
+    steady_span: float = Field(default=20.0, gt=0,
+                               description="the steady criterion's span (in D / U): steady "
+                                           "when Cd changed by < steady_tolerance over it",
+                               examples=[20.0])
+    steady_tolerance: float = Field(default=0.005, gt=0,
+                                    description="the relative change of Cd over steady_span "
+                                                "that counts as steady", examples=[0.005])
+
+
+# --- the reference state and the geometry ----------------------------------------------------
+
+def reference_state(case: Case) -> dict[str, float]:
+    """rho, u, p, T, a, mu, Re of the inlet (free-stream) state."""
+    params: CylinderParams = case.setup
+    gamma, gas_constant = case.gas.gamma, case.gas.gas_constant
+    a = params.velocity / params.mach
+    temperature = a * a / (gamma * gas_constant)
+    viscosity = case.physics.physical_viscosity
+    mu = viscosity.mu if viscosity is not None else 0.0
+    reynolds = (params.density * params.velocity * params.diameter / mu) if mu > 0 else math.inf
+    return {"rho": params.density, "u": params.velocity,
+            "p": params.density * gas_constant * temperature, "T": temperature, "a": a,
+            "mu": mu, "Re": reynolds}
+
+
+def time_unit(case: Case) -> float:
+    """D / U."""
+    return case.setup.diameter / case.setup.velocity
+
+
+def lattice_spacing(params: CylinderParams) -> float:
+    """dx_x: the spacing nearest to spacing_ratio D that tiles [inflow_x, outflow_x] D."""
+    length = (params.outflow_x - params.inflow_x) * params.diameter
+    return length / max(1, round(length / (params.spacing_ratio * params.diameter)))
+
+
+def zone_length(params: CylinderParams) -> float:
+    """The smallest whole multiple of dx_x covering the support 2h."""
+    dx = lattice_spacing(params)
+    return math.ceil(2.0 * params.smoothing_ratio - 1e-9) * dx
+
+
+def smoothing_length(params: CylinderParams) -> float:
+    return params.smoothing_ratio * lattice_spacing(params)
+
+
+@cache
+def _particles(diameter: float, dx: float, x_min: float, x_max: float, half_width: float,
+               h: float) -> CylinderParticles:
+    return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
+                              smoothing_length=h, periodic_y=True)
+
+
+def particles(case: Case) -> CylinderParticles:
+    """The wall and fluid particles over the domain and both zones (cached per geometry)."""
+    params: CylinderParams = case.setup
+    D, zone = params.diameter, zone_length(params)
+    return _particles(D, lattice_spacing(params), params.inflow_x * D - zone,
+                      params.outflow_x * D + zone, 0.5 * params.width * D,
+                      smoothing_length(params))
+
+
+def check(case: Case) -> list[Problem]:
+    params: CylinderParams = case.setup
+    problems = []
+    if case.physics.physical_viscosity is None:
+        problems.append(Problem(
+            "physics.physical_viscosity",
+            "the cylinder needs a viscous fluid: add [physics.physical_viscosity] with mu = "
+            "rho U D / Re, e.g. mu = 0.025 for Re = 40 with rho = U = D = 1"))
+    reach = 0.5 + (6 + 4) * params.spacing_ratio  # the ring region and its blend band, in D
+    for key, distance in (("setup.inflow_x", -params.inflow_x),
+                          ("setup.outflow_x", params.outflow_x),
+                          ("setup.width", 0.5 * params.width)):
+        if distance < reach + 2.0 * params.smoothing_ratio * params.spacing_ratio:
+            problems.append(Problem(
+                key, f"{key} puts a boundary {distance:g} D from the centre, inside the "
+                     f"cylinder's ring region ({reach:.3g} D plus the kernel support 2h = "
+                     f"{2.0 * params.smoothing_ratio * params.spacing_ratio:.3g} D): move it "
+                     f"out (e.g. inflow_x = -5, outflow_x = 10, width = 8) or lower "
+                     f"setup.smoothing_ratio or setup.spacing_ratio"))
+    return problems
+
+
+# --- the initial state and the zones ---------------------------------------------------------
+
+def zone_settings(case: Case) -> list[dict[str, Any]]:
+    """The inlet and outlet as ``_core.ZoneSettings`` dicts."""
+    params: CylinderParams = case.setup
+    ref = reference_state(case)
+    D, length = params.diameter, zone_length(params)
+    reference = {"reference_density": ref["rho"], "reference_velocity": ref["u"],
+                 "reference_pressure": ref["p"]}
+    if params.boundaries == "prescribed":
+        inflow = {"type": "prescribed_inflow", "velocity": [ref["u"], 0.0],
+                  "temperature": ref["T"]}
+        outflow = {"type": "prescribed_outflow", "pressure": ref["p"],
+                   "extrapolate_others": params.outflow_others == "extrapolated"}
+    else:
+        sigma = params.sigma if params.boundaries == "partially_reflecting" else 0.0
+        inflow = {"type": "giles_inflow", "tangential_velocity": [0.0, 0.0], **reference}
+        outflow = {"type": "giles_outflow", "sigma": sigma,
+                   "relaxation_length": (params.outflow_x - params.inflow_x) * D, **reference}
+    return [
+        {"name": "inlet", "kind": "inflow", "face_point": [params.inflow_x * D, 0.0],
+         "normal": [1.0, 0.0], "length": length, "condition": inflow},
+        {"name": "outlet", "kind": "outflow", "face_point": [params.outflow_x * D, 0.0],
+         "normal": [-1.0, 0.0], "length": length, "condition": outflow},
+    ]
+
+
+def make_initial(case: Case) -> InitialState:
+    params: CylinderParams = case.setup
+    ref = reference_state(case)
+    body = particles(case)
+    n_fluid, n_wall = body.n_fluid, body.n_wall
+    x = np.vstack([body.fluid, body.wall])
+    volume = np.concatenate([body.fluid_volume, body.wall_volume])
+    n = n_fluid + n_wall
+    v = np.zeros((n, 2))
+    v[:n_fluid, 0] = ref["u"]  # impulsive start; the walls are at rest
+    rho = np.full(n, ref["rho"])
+    codes = kind_codes()
+    kind = np.concatenate([np.full(n_fluid, codes["fluid"], np.uint8),
+                           np.full(n_wall, codes["wall"], np.uint8)])
+    D, zone = params.diameter, zone_length(params)
+    half = 0.5 * params.width * D
+    # each wall particle's reflection in the surface r = R: 2 (R - r_w) along the normal
+    depth = 0.5 * D - np.hypot(body.wall[:, 0], body.wall[:, 1])
+    mirrors = np.zeros((n, 2))
+    mirrors[n_fluid:] = 2.0 * depth[:, None] * body.wall_normal
+    return InitialState(
+        x=x, v=v, rho=rho,
+        e=internal_energy(np.full(n, ref["p"]), rho, case.gas.gamma),
+        m=rho * volume,
+        h=np.full(n, smoothing_length(params)),
+        kind=kind,
+        domain={"lo": [params.inflow_x * D - zone, -half],
+                "hi": [params.outflow_x * D + zone, half], "periodic": [False, True]},
+        zones=zone_settings(case),
+        wall_force_gauge=ref["p"],  # forces from p - p_inf: see boundary/wall_force.rs
+        wall_mirror_offsets=mirrors if params.wall_velocity == "mirror" else None,
+    )
+
+
+def _summarize(result: Any) -> dict[str, Any]:
+    from throughflow.setups.cylinder_measures import summarize
+
+    return summarize(result)
+
+
+def _plot(result: Any, plot_dir: Any) -> list[Any]:
+    from throughflow.setups.cylinder_plots import plot
+
+    return plot(result, plot_dir)
+
+
+SNAPSHOT_FIELDS = ("x", "v", "p", "kind")
+
+SETUP = Setup(
+    params=CylinderParams,
+    dimensions=(2,),
+    make_initial=make_initial,
+    summarize=_summarize,
+    plot=_plot,
+    check=check,
+    snapshot_fields=SNAPSHOT_FIELDS,
+)

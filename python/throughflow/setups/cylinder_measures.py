@@ -1,0 +1,227 @@
+"""The cylinder case's figures (issue 5) from a run's outputs.
+
+- Forces: the core integrates the force on the wall particles over every step
+  (``wall_impulse``), so the mean force between two outputs is the impulse difference over
+  the interval. Cd, Cl use the inlet rho and U and the diameter: F / (0.5 rho U^2 D).
+  ``cd_mean`` and friends are time means over [average_from, end], counting every step.
+- The steady criterion: Cd changed by less than ``steady_tolerance`` over the last
+  ``steady_span`` (20 D/U): the spread (max - min over mean) of its means over the four
+  quarters of that span, which filters the acoustic ripple of the start-up transient.
+- cp(theta): the fluid pressure interpolated to the surface by first-order MLS at every
+  output with t >= average_from, on the upper and lower halves, their average taken as
+  the sample (the flow is symmetric); the summary holds its time mean and RMS deviation.
+  p_inf is the time mean of the pressure at the inflow face (the mean over the fluid
+  particles within h of it), as the reference's ``cp_inletavg``.
+- The wake: the recirculation length from the time-mean centreline velocity (MLS at
+  y = 0), the separation angle from the time-mean tangential velocity one spacing off the
+  wall (MLS), both halves averaged.
+- particles_inside_body: the largest number of fluid particles inside r < D/2 at any output
+  (strict: a particle pressed against the front stagnation point can sit a fraction of a
+  spacing inside the surface); particles_past_wall_ring: the same for r < D/2 - dx/2, past
+  the centres of the outermost wall ring, which is a particle in the wall itself.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from throughflow.analysis import cylinder as measures
+from throughflow.setups.base import kind_codes, mass_budget
+from throughflow.setups.cylinder import (
+    CylinderParams,
+    lattice_spacing,
+    particles,
+    reference_state,
+    smoothing_length,
+    time_unit,
+    zone_length,
+)
+
+if TYPE_CHECKING:
+    from throughflow.runner import RunResult
+
+THETA_STEP = 1.0  # degrees, the surface sampling
+REPORT_STEP = 5  # degrees between cp_theta entries in the summary
+CENTRELINE_LENGTH = 6.0  # in D behind the body, where the recirculation length is sought
+STEADY_WINDOWS = 4  # the steady span is split into this many averaging windows
+ZONE_COUNTS = ("mass_through_face", "particles_through_face", "particles_born",
+               "particles_removed", "particles_in_zone", "face_fallbacks", "unsupported")
+
+
+def force_history(result: RunResult) -> dict[str, np.ndarray]:
+    """Interval-mean force coefficients between consecutive outputs: ``t`` (the interval
+    ends, in D/U), ``cd``, ``cl``, ``cd_pressure``, ``cd_viscous``, ``cd_artificial``."""
+    case = result.case
+    ref = reference_state(case)
+    params: CylinderParams = case.setup
+    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * params.diameter
+    rows = result.core_diagnostics
+    t = np.array([row["t"] for row in result.diagnostics])
+    impulse = {part: np.array([row["wall_impulse"][part] for row in rows]).reshape(-1, 2)
+               for part in ("pressure", "viscous", "artificial")}
+    dt = np.diff(t)
+    ok = dt > 0
+    out: dict[str, np.ndarray] = {"t": t[1:][ok] / time_unit(case)}
+    mean = {part: np.diff(j, axis=0)[ok] / dt[ok, None] / scale for part, j in impulse.items()}
+    total = mean["pressure"] + mean["viscous"] + mean["artificial"]
+    out.update(cd=total[:, 0], cl=total[:, 1], cd_pressure=mean["pressure"][:, 0],
+               cd_viscous=mean["viscous"][:, 0], cd_artificial=mean["artificial"][:, 0])
+    return out
+
+
+def window_mean(result: RunResult, start: float) -> dict[str, float]:
+    """Time means of the force coefficients over [start, end] (start in D/U), every step
+    counted (impulse difference over the time)."""
+    case = result.case
+    ref = reference_state(case)
+    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * case.setup.diameter
+    t = np.array([row["t"] for row in result.diagnostics]) / time_unit(case)
+    k0 = int(np.searchsorted(t, start - 1e-9))
+    if k0 >= len(t) - 1:
+        return {}
+    span = (t[-1] - t[k0]) * time_unit(case)
+    rows = result.core_diagnostics
+    means = {part: (np.array(rows[-1]["wall_impulse"][part])
+                    - np.array(rows[k0]["wall_impulse"][part])) / span / scale
+             for part in ("pressure", "viscous", "artificial")}
+    total = means["pressure"] + means["viscous"] + means["artificial"]
+    return {"cd_mean": float(total[0]), "cl_mean": float(total[1]),
+            "cd_pressure": float(means["pressure"][0]), "cd_viscous": float(means["viscous"][0]),
+            "cd_artificial": float(means["artificial"][0])}
+
+
+def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
+    """Per output with t >= start (D/U): the interpolated surface, near-wall and centreline
+    values and the inflow-face mean pressure."""
+    case = result.case
+    params: CylinderParams = case.setup
+    R, dx, h = 0.5 * params.diameter, lattice_spacing(params), smoothing_length(params)
+    half = 0.5 * params.width * params.diameter
+    theta = np.arange(0.0, 180.0 + 1e-9, THETA_STEP)
+    surface = [measures.surface_points(R, theta, upper) for upper in (True, False)]
+    near = [measures.surface_points(R + dx, theta, upper) for upper in (True, False)]
+    tangents = [measures.tangent_directions(theta, upper) for upper in (True, False)]
+    line_x = np.arange(R, R + CENTRELINE_LENGTH * params.diameter, 0.25 * dx)
+    line = np.column_stack([line_x, np.zeros_like(line_x)])
+    fluid = kind_codes()["fluid"]
+    unit = time_unit(case)
+    face = params.inflow_x * params.diameter
+    out = []
+    for t, snap in result.snapshots:
+        if t / unit < start - 1e-9:
+            continue
+        inside = snap["kind"] == fluid
+        x, v, p = snap["x"][inside], snap["v"][inside], snap["p"][inside]
+        interpolate = measures.PointInterpolator(x, h, (-half, half))
+        values = np.column_stack([p, v])
+        at_surface = [interpolate(s, values)[:, 0] for s in surface]
+        at_near = [np.einsum("ij,ij->i", interpolate(s, values)[:, 1:], tg)
+                   for s, tg in zip(near, tangents, strict=True)]
+        at_face = (x[:, 0] >= face) & (x[:, 0] < face + h)
+        out.append({
+            "t": t / unit,
+            "p_surface": 0.5 * (at_surface[0] + at_surface[1]),
+            "p_upper": at_surface[0], "p_lower": at_surface[1],
+            "u_tangential": 0.5 * (at_near[0] + at_near[1]),
+            "u_centreline": interpolate(line, v[:, :1])[:, 0],
+            "p_face": float(p[at_face].mean()) if at_face.any() else math.nan,
+        })
+    return out
+
+
+def inside_body(result: RunResult) -> tuple[int, int, float]:
+    """(most fluid particles inside r < D/2 at any output, most past the outer wall ring
+    r < D/2 - dx/2, smallest fluid r / D seen)."""
+    fluid = kind_codes()["fluid"]
+    R = 0.5 * result.case.setup.diameter
+    ring = R - 0.5 * lattice_spacing(result.case.setup)
+    worst, past, closest = 0, 0, math.inf
+    for _, snap in result.snapshots:
+        x = snap["x"][snap["kind"] == fluid]
+        r = np.hypot(x[:, 0], x[:, 1])
+        worst = max(worst, int(np.count_nonzero(r < R)))
+        past = max(past, int(np.count_nonzero(r < ring)))
+        closest = min(closest, float(r.min()) if r.size else math.inf)
+    return worst, past, closest / result.case.setup.diameter
+
+
+def summarize(result: RunResult) -> dict[str, Any]:
+    case = result.case
+    params: CylinderParams = case.setup
+    ref = reference_state(case)
+    body = particles(case)
+    history = force_history(result)
+    figures: dict[str, Any] = {
+        "cd_mean": None, "cd_pressure": None, "cd_viscous": None, "cd_artificial": None,
+        "cl_mean": None, "cl_rms": None, "recirculation_length": None,
+        "separation_angle_deg": None, "cp_theta": [], "cp_rms_mean": None,
+        "p_inf": None, "n_average_samples": 0,
+    }
+    t_end = history["t"][-1] if history["t"].size else 0.0
+    start = params.average_from
+    if t_end > start:
+        figures.update(window_mean(result, start))
+        recent = history["t"] > start
+        figures["cl_rms"] = float(np.sqrt(np.mean(history["cl"][recent] ** 2)))
+        samples = _samples(result, start)
+        figures.update(_surface_figures(samples, case, ref))
+    change = measures.steady_change(history["t"], history["cd"], params.steady_span,
+                                    params.steady_span / STEADY_WINDOWS)
+    worst, past, closest = inside_body(result)
+    last = result.core_diagnostics[-1] if result.core_diagnostics else {"zones": []}
+    figures.update(
+        steady=bool(change is not None and change < params.steady_tolerance
+                    and not result.failed),
+        steady_change=change,
+        particles_inside_body=worst,
+        particles_past_wall_ring=past,
+        min_fluid_radius=closest,
+        mass_budget_error=mass_budget(result),
+        cd_history=np.column_stack([history["t"], history["cd"], history["cl"]]).tolist(),
+        zones=[{"name": z["name"], "kind": z["kind"], **{key: z[key] for key in ZONE_COUNTS}}
+               for z in last["zones"]],
+        boundaries=params.boundaries,
+        reynolds=ref["Re"], mach=params.mach,
+        rho_inf=ref["rho"], u_inf=ref["u"], p_ref=ref["p"], a_inf=ref["a"],
+        dx=lattice_spacing(params), h=smoothing_length(params), zone_length=zone_length(params),
+        n_fluid_initial=body.n_fluid, n_wall=body.n_wall, time_unit=time_unit(case),
+        average_from=start,
+    )
+    return figures
+
+
+def _surface_figures(samples: list[dict[str, Any]], case: Any,
+                     ref: dict[str, float]) -> dict[str, Any]:
+    if not samples:
+        return {}
+    R = 0.5 * case.setup.diameter
+    p_inf = float(np.nanmean([s["p_face"] for s in samples]))
+    cp = np.array([measures.pressure_coefficient(s["p_surface"], p_inf, ref["rho"], ref["u"])
+                   for s in samples])
+    cp_mean, cp_rms = cp.mean(axis=0), cp.std(axis=0)
+    theta = np.arange(0.0, 180.0 + 1e-9, THETA_STEP)
+    every = round(REPORT_STEP / THETA_STEP)
+    table = [[float(theta[k]), float(cp_mean[k]), float(cp_rms[k])]
+             for k in range(0, len(theta), every)]
+    u_line = np.nanmean([s["u_centreline"] for s in samples], axis=0)
+    line_x = np.arange(R, R + CENTRELINE_LENGTH * case.setup.diameter,
+                       0.25 * lattice_spacing(case.setup))
+    length = measures.recirculation_length(line_x, u_line, R)
+    u_t = np.nanmean([s["u_tangential"] for s in samples], axis=0)
+    separation = measures.separation_angle(theta, u_t)
+    upper = np.array([s["p_upper"] for s in samples]).mean(axis=0)
+    lower = np.array([s["p_lower"] for s in samples]).mean(axis=0)
+    return {
+        "cp_theta": table,
+        "cp_rms_mean": float(np.mean([row[2] for row in table])),
+        "cp_asymmetry_max": float(np.nanmax(np.abs(upper - lower))
+                                  / (0.5 * ref["rho"] * ref["u"] ** 2)),
+        "p_inf": p_inf,
+        "recirculation_length": None if length is None else length / case.setup.diameter,
+        "separation_angle_deg": separation,
+        "n_average_samples": len(samples),
+        "centreline_u": np.column_stack([line_x, u_line]).tolist()[:: 4],
+    }

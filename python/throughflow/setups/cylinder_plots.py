@@ -1,0 +1,99 @@
+"""Plots of the cylinder case, like the paper's Figs. 7-9: cp(theta) with RMS error bars,
+Cd(t) and Cl(t), and speed contours |u| / U near the cylinder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from throughflow import plots
+from throughflow.setups.base import kind_codes
+from throughflow.setups.cylinder import reference_state
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from throughflow.runner import RunResult
+
+
+def draw_cp(ax: Axes, summary: dict[str, Any], label: str, **style: Any) -> None:
+    table = np.array(summary.get("cp_theta") or [], dtype=float).reshape(-1, 3)
+    if table.size:
+        ax.errorbar(table[:, 0], table[:, 1], yerr=table[:, 2], capsize=2, label=label, **style)
+    ax.set_xlabel("theta from the front stagnation point (deg)")
+    ax.set_ylabel("cp")
+    ax.set_xlim(0, 180)
+    ax.grid(True, lw=0.3)
+
+
+def draw_forces(ax: Axes, summary: dict[str, Any], label: str = "") -> None:
+    history = np.array(summary.get("cd_history") or [], dtype=float).reshape(-1, 3)
+    if history.size:
+        ax.plot(history[:, 0], history[:, 1], label=f"Cd {label}".strip())
+        ax.plot(history[:, 0], history[:, 2], label=f"Cl {label}".strip(), lw=0.8)
+    start = summary.get("average_from")
+    if start is not None:
+        ax.axvline(start, color="0.5", ls=":", lw=0.8)
+    ax.set_xlabel("t U / D")
+    ax.set_ylabel("force coefficient")
+    ax.grid(True, lw=0.3)
+
+
+def draw_speed(ax: Axes, arrays: dict[str, np.ndarray], u_inf: float, radius: float,
+               window: tuple[float, float, float, float] = (-2.0, 6.0, -2.5, 2.5)) -> Any:
+    """Filled contours of |u| / U from the fluid particles (a Delaunay triangulation with
+    the triangles inside the body and across large gaps masked)."""
+    from matplotlib.patches import Circle
+    from matplotlib.tri import Triangulation
+
+    fluid = arrays["kind"] == kind_codes()["fluid"]
+    x, v = arrays["x"][fluid], arrays["v"][fluid]
+    x0, x1, y0, y1 = window
+    near = (x[:, 0] > x0 - 0.5) & (x[:, 0] < x1 + 0.5) & (x[:, 1] > y0 - 0.5) & (x[:, 1] < y1 + 0.5)
+    x, v = x[near], v[near]
+    tri = Triangulation(x[:, 0], x[:, 1])
+    corners = x[tri.triangles]
+    centre = corners.mean(axis=1)
+    edge = np.max(np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2), axis=1)
+    tri.set_mask((np.hypot(centre[:, 0], centre[:, 1]) < radius) | (edge > 0.5 * radius))
+    speed = np.hypot(v[:, 0], v[:, 1]) / u_inf
+    contours = ax.tricontourf(tri, speed, levels=np.linspace(0.0, 1.5, 16), extend="max",
+                              cmap="viridis")
+    ax.add_patch(Circle((0.0, 0.0), radius, color="0.3"))
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / D")
+    ax.set_ylabel("y / D")
+    return contours
+
+
+def plot(result: RunResult, plot_dir: Path) -> list[Path]:
+    case, summary = result.case, result.summary
+    ref = reference_state(case)
+    name = case.case.name
+    fig, axes = plots.new_figure(1, 1, width=7, height=4.5)
+    draw_cp(axes[0, 0], summary, f"SPH ({case.setup.boundaries})", fmt="o-", ms=3)
+    if summary.get("cp_theta"):
+        axes[0, 0].legend()
+    start = case.setup.average_from
+    fig.suptitle(f"{name}: surface pressure, mean and RMS over t U/D >= {start:g}")
+    paths = [plots.save(fig, plot_dir / "cp_theta.png")]
+
+    fig, axes = plots.new_figure(1, 1, width=8, height=4)
+    draw_forces(axes[0, 0], summary)
+    if summary.get("cd_history"):
+        axes[0, 0].legend()
+    fig.suptitle(f"{name}: drag and lift (interval means between outputs)")
+    paths.append(plots.save(fig, plot_dir / "forces.png"))
+
+    if result.final:
+        fig, axes = plots.new_figure(1, 1, width=8, height=5)
+        contours = draw_speed(axes[0, 0], result.final, ref["u"], 0.5 * case.setup.diameter)
+        fig.colorbar(contours, ax=axes[0, 0], label="|u| / U")
+        t_end = result.time * ref["u"] / case.setup.diameter
+        fig.suptitle(f"{name}: speed at t U/D = {t_end:.4g}")
+        paths.append(plots.save(fig, plot_dir / "speed.png"))
+    return paths

@@ -1,0 +1,149 @@
+"""The Re = 40 cylinder (paper section 6.2, issue 5): the set-up's particles and zones, the
+analysis functions on analytic fields, and short runs of both case files."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import throughflow
+from throughflow.analysis import cylinder as measures
+from throughflow.case import load_case
+from throughflow.setups import cylinder
+from throughflow.setups.base import kind_codes
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")
+SUMMARY_KEYS = {"cd_mean", "cd_pressure", "cd_viscous", "cl_mean", "cl_rms",
+                "recirculation_length", "separation_angle_deg", "cp_theta", "cp_rms_mean",
+                "particles_inside_body", "particles_past_wall_ring", "mass_budget_error",
+                "steady"}
+NO_FILES = ["output.snapshots=false", "output.paraview=false", "output.plots=false"]
+
+
+def short(name: str, *overrides: str, t_end: float = 2.0) -> throughflow.Case:
+    """A case file cut to t U / D = ``t_end``, averaged over its second half."""
+    return load_case(ROOT / "cases" / f"{name}.toml",
+                     [f"time.end={t_end}", "time.output_interval=0.25",
+                      f"setup.average_from={0.5 * t_end}", *overrides])
+
+
+# --- the set-up --------------------------------------------------------------------------------
+
+def test_the_particles_and_zones_follow_the_geometry() -> None:
+    case = short("cylinder_re40_nonreflecting")
+    state = case.setup_spec.make_initial(case)
+    dx = cylinder.lattice_spacing(case.setup)
+    assert dx == pytest.approx(15.0 / 136)  # the nearest to 0.11 D that tiles 15 D
+    assert cylinder.zone_length(case.setup) == pytest.approx(4 * dx)  # >= 2h = 4 dx
+    codes = kind_codes()
+    fluid = state.kind == codes["fluid"]
+    wall = state.kind == codes["wall"]
+    r = np.hypot(state.x[:, 0], state.x[:, 1])
+    assert np.all(r[wall] < 0.5) and np.all(r[fluid] > 0.5)
+    # about 10,000 fluid particles in the domain, as the paper
+    in_domain = fluid & (state.x[:, 0] > -5) & (state.x[:, 0] < 10)
+    assert 9500 < in_domain.sum() < 10500
+    np.testing.assert_allclose(state.h, 2 * dx)
+    # fluid at the inlet state, walls at rest; the masses are rho times the volumes
+    np.testing.assert_allclose(state.v[fluid, 0], 1.0)
+    np.testing.assert_allclose(state.v[wall], 0.0)
+    area = 15.0 * 8.0 + 2 * 4 * dx * 8.0 - math.pi * 0.25
+    assert state.m[fluid].sum() == pytest.approx(area, rel=1e-9)
+    inlet, outlet = state.zones
+    assert inlet["face_point"] == [-5.0, 0.0] and inlet["normal"] == [1.0, 0.0]
+    assert outlet["face_point"] == [10.0, 0.0] and outlet["normal"] == [-1.0, 0.0]
+    assert inlet["condition"]["type"] == "giles_inflow"
+    assert state.domain["periodic"] == [False, True]
+    ref = cylinder.reference_state(case)
+    assert ref["a"] == pytest.approx(10.0) and ref["Re"] == pytest.approx(40.0)
+
+
+def test_a_missing_viscosity_is_named_with_the_fix() -> None:
+    import tomllib
+
+    from throughflow.case import CaseError, case_from_dict
+
+    path = ROOT / "cases" / "cylinder_re40_prescribed.toml"
+    text = path.read_text().replace("[physics.physical_viscosity]\nmu = 0.025\n", "")
+    with pytest.raises(CaseError, match="physics.physical_viscosity"):
+        case_from_dict(tomllib.loads(text))
+
+
+# --- the analysis on analytic fields -----------------------------------------------------------
+
+def _cloud(seed: int = 1) -> np.ndarray:
+    """Jittered lattice points outside r = 0.5 in [-2, 2]^2."""
+    rng = np.random.default_rng(seed)
+    g = np.arange(-2.0, 2.0, 0.1) + 0.05
+    x = np.array([(a, b) for a in g for b in g]) + rng.uniform(-0.03, 0.03, (len(g) ** 2, 2))
+    return x[np.hypot(x[:, 0], x[:, 1]) > 0.5]
+
+
+def test_mls_reproduces_a_linear_field_at_the_surface() -> None:
+    x = _cloud()
+    f = 3.0 + 2.0 * x[:, 0] - 0.5 * x[:, 1]
+    interpolate = measures.PointInterpolator(x, h=0.2)
+    points = measures.surface_points(0.5, np.arange(0, 181, 15.0))
+    exact = 3.0 + 2.0 * points[:, 0] - 0.5 * points[:, 1]
+    np.testing.assert_allclose(interpolate(points, f), exact, atol=1e-10)
+
+
+def test_mls_wraps_a_periodic_axis() -> None:
+    x = _cloud()
+    f = np.sin(np.pi * x[:, 1] / 2.0)  # periodic over y in [-2, 2)
+    interpolate = measures.PointInterpolator(x, h=0.2, periodic_y=(-2.0, 2.0))
+    # at the edges the support wraps: the fit still sees the field on both sides
+    y = np.array([1.99, -1.99, 0.3])
+    values = interpolate(np.column_stack([np.ones(3), y]), f)
+    np.testing.assert_allclose(values, np.sin(np.pi * y / 2.0), atol=0.01)
+
+
+def test_surface_geometry_runs_from_the_front_to_the_rear() -> None:
+    points = measures.surface_points(0.5, [0.0, 90.0, 180.0])
+    np.testing.assert_allclose(points, [[-0.5, 0.0], [0.0, 0.5], [0.5, 0.0]], atol=1e-15)
+    np.testing.assert_allclose(measures.tangent_directions([90.0]), [[1.0, 0.0]], atol=1e-15)
+
+
+def test_recirculation_length_and_separation_angle() -> None:
+    x = np.linspace(0.5, 5.0, 200)
+    u = np.tanh(x - 2.58)  # reversed flow up to x = 2.58
+    assert measures.recirculation_length(x, u, 0.5) == pytest.approx(2.08, abs=1e-3)
+    assert measures.recirculation_length(x, np.ones_like(x), 0.5) == 0.0
+    assert measures.recirculation_length(x, -np.ones_like(x), 0.5) is None
+    theta = np.arange(0.0, 181.0)
+    ut = np.cos(np.radians(theta) * 90.0 / 126.3)  # turns negative at 126.3 deg from the front
+    assert measures.separation_angle(theta, ut) == pytest.approx(53.7, abs=0.05)
+    assert measures.separation_angle(theta, np.ones_like(theta)) is None
+
+
+def test_the_steady_criterion_filters_the_ripple() -> None:
+    t = np.arange(0.0, 80.0, 0.25)
+    ripple = 0.05 * np.sin(2 * np.pi * t / 1.5)
+    settled = 1.87 + ripple
+    assert measures.steady_change(t, settled, 20.0, 5.0) < 0.005
+    drifting = 1.87 * (1 + 0.002 * t) + ripple
+    assert measures.steady_change(t, drifting, 20.0, 5.0) > 0.005
+    assert measures.steady_change(t[:40], settled[:40], 20.0, 5.0) is None
+
+
+# --- short runs of the case files ---------------------------------------------------------------
+
+@pytest.mark.parametrize("name", CASES)
+def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) -> None:
+    result = throughflow.run(short(name, *NO_FILES), progress=False)
+    summary = result.summary
+    assert SUMMARY_KEYS <= summary.keys()
+    # none past the outer wall ring (a particle pressed against the front stagnation point
+    # may sit a fraction of a spacing inside r = D/2; the summary counts those too)
+    assert summary["particles_past_wall_ring"] == 0
+    assert summary["particles_inside_body"] <= 2
+    assert summary["mass_budget_error"] < 1e-12
+    assert abs(summary["cl_mean"]) < 1e-6  # the start is mirror-symmetric about y = 0
+    assert len(summary["cp_theta"]) == 37 and summary["cp_theta"][0][0] == 0.0
+    # after the start-up: the front stagnation point above the sides by about 2.6 dynamic
+    # pressures when steady (reference 1.18 and -1.43; p_inf itself still moves at t = 2),
+    # and a drag of the order of the steady one (1.87; the start-up transient is in it)
+    cp = {row[0]: row[1] for row in summary["cp_theta"]}
+    assert cp[0.0] - cp[90.0] > 1.0
+    assert 1.0 < summary["cd_mean"] < 4.0

@@ -1,0 +1,202 @@
+"""The paper's Re = 40 cylinder (section 6.2, Figs. 7-9) against the finite-volume reference.
+
+Runs ``cases/cylinder_re40_prescribed.toml`` (paper set-up (a)) and
+``cases/cylinder_re40_nonreflecting.toml`` (set-up (b)) as they stand through the Python API,
+exactly what ``throughflow run CASE`` runs, and puts their figures beside the reference of the
+same geometry (``../shared/reference/cylinder_re40_w8``: OpenFOAM, incompressible,
+mesh-converged) and the issue's targets:
+
+* steady symmetric wake, |cl_mean| < 0.01;
+* Cd within 3% of 1.87, recirculation length within 5% of 2.08 D, separation angle within
+  2 degrees of 53.7 (from the rear), cp(theta) within 0.05 of the reference at every theta
+  (``cp_inletavg``: p_inf the mean pressure over the inflow face, as the summary's p_inf);
+* the non-reflecting set-up cuts ``cp_rms_mean`` at least 5x against the prescribed one;
+* no fluid particle inside the body; a steady run in under 15 minutes (wall time and
+  particle-steps/s reported).
+
+``--spacing`` adds a resolution study: the non-reflecting case at each dx / D given (Cd and
+L/D against dx).
+
+Writes, next to this file (or into ``--out-dir``): ``results.json``, ``cp_theta.png`` (both
+set-ups with RMS error bars over the reference, as the paper's Figs. 7-8), ``forces.png``
+(Cd(t), Cl(t)) and ``speed.png`` (|u|/U near the body for the non-reflecting run, Fig. 9).
+
+Usage (from the repository root)::
+
+    python validation/cylinder_re40/run.py
+    python validation/cylinder_re40/run.py --runs-dir runs/cylinder   # keep the run folders
+    python validation/cylinder_re40/run.py --spacing 0.11 0.075 0.05  # add the resolution study
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import json
+import math
+import platform
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import throughflow
+from throughflow import plots
+from throughflow.case import load_case
+from throughflow.provenance import core_library, git_revision
+from throughflow.runner import RunResult, run
+from throughflow.setups.cylinder_plots import draw_cp, draw_forces, draw_speed
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+REFERENCE = REPO.parent / "shared" / "reference" / "cylinder_re40_w8"
+CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")
+TARGETS = {"cd_rel": 0.03, "recirculation_rel": 0.05, "separation_deg": 2.0, "cp_abs": 0.05,
+           "cl_abs": 0.01, "rms_cut": 5.0, "wall_minutes": 15.0}
+
+
+def reference() -> dict[str, Any]:
+    summary = json.loads((REFERENCE / "summary.json").read_text())
+    with (REFERENCE / "cp_theta.csv").open() as file:
+        rows = list(csv.DictReader(file))
+    theta = np.array([float(r["theta_deg"]) for r in rows])
+    cp = np.array([float(r["cp_inletavg"]) for r in rows])
+    return {"best": summary["best"], "theta": theta, "cp": cp}
+
+
+def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
+    """The summary's figures against the reference and the targets."""
+    best = ref["best"]
+    out: dict[str, Any] = {}
+    cd = summary.get("cd_mean")
+    if cd is not None:
+        error = cd / best["Cd"] - 1.0
+        out["cd"] = {"sph": cd, "reference": best["Cd"], "rel_error": error,
+                     "met": abs(error) <= TARGETS["cd_rel"],
+                     "sph_pressure": summary.get("cd_pressure"),
+                     "reference_pressure": best["Cd_pressure"],
+                     "sph_viscous": summary.get("cd_viscous"),
+                     "reference_viscous": best["Cd_viscous"]}
+    length = summary.get("recirculation_length")
+    if length is not None:
+        error = length / best["L_over_D"] - 1.0
+        out["recirculation_length"] = {"sph": length, "reference": best["L_over_D"],
+                                       "rel_error": error,
+                                       "met": abs(error) <= TARGETS["recirculation_rel"]}
+    angle = summary.get("separation_angle_deg")
+    if angle is not None:
+        error = angle - best["separation_angle_deg"]
+        out["separation_angle_deg"] = {"sph": angle, "reference": best["separation_angle_deg"],
+                                       "error": error,
+                                       "met": abs(error) <= TARGETS["separation_deg"]}
+    table = np.array(summary.get("cp_theta") or [], dtype=float).reshape(-1, 3)
+    if table.size:
+        cp_ref = np.interp(table[:, 0], ref["theta"], ref["cp"])
+        deviation = table[:, 1] - cp_ref
+        worst = int(np.argmax(np.abs(deviation)))
+        out["cp"] = {"max_abs_deviation": float(np.abs(deviation).max()),
+                     "at_theta": float(table[worst, 0]),
+                     "mean_abs_deviation": float(np.abs(deviation).mean()),
+                     "front_stagnation_sph": float(table[0, 1]),
+                     "front_stagnation_reference": float(cp_ref[0]),
+                     "rear_sph": float(table[-1, 1]), "rear_reference": float(cp_ref[-1]),
+                     "met": float(np.abs(deviation).max()) <= TARGETS["cp_abs"]}
+    cl = summary.get("cl_mean")
+    if cl is not None:
+        out["cl_mean"] = {"sph": cl, "met": abs(cl) < TARGETS["cl_abs"]}
+    out["steady"] = summary.get("steady")
+    out["steady_change"] = summary.get("steady_change")
+    out["particles_inside_body"] = summary.get("particles_inside_body")
+    out["mass_budget_error"] = summary.get("mass_budget_error")
+    out["cp_rms_mean"] = summary.get("cp_rms_mean")
+    out["wall_seconds"] = summary.get("wall_seconds")
+    out["particle_steps_per_second"] = summary.get("particle_steps_per_second")
+    out["n_steps"] = summary.get("n_steps")
+    out["n_particles"] = summary.get("n_particles")
+    out["failed"] = summary.get("failed")
+    return out
+
+
+def run_case(name: str, overrides: list[str], runs_dir: Path | None,
+             label: str | None = None) -> RunResult:
+    case = load_case(REPO / "cases" / f"{name}.toml", overrides)
+    out = None if runs_dir is None else runs_dir / (label or name)
+    print(f"running {name} {' '.join(overrides)}", flush=True)
+    return run(case, out_dir=out, progress=sys.stderr.isatty(), raise_on_failure=False)
+
+
+def plot(results: dict[str, RunResult], ref: dict[str, Any], out_dir: Path) -> list[str]:
+    fig, axes = plots.new_figure(1, 1, width=8, height=5)
+    ax = axes[0, 0]
+    ax.plot(ref["theta"], ref["cp"], "k-", lw=1.5, label="finite volume (OpenFOAM)")
+    for name, style in zip(CASES, ({"fmt": "s", "ms": 3, "color": "C3"},
+                                   {"fmt": "o", "ms": 3, "color": "C0"}), strict=True):
+        if name in results:
+            draw_cp(ax, results[name].summary, results[name].case.setup.boundaries, **style)
+    ax.legend()
+    fig.suptitle("Re = 40 cylinder: surface pressure (time mean, RMS error bars)")
+    paths = [plots.save(fig, out_dir / "cp_theta.png")]
+
+    fig, axes = plots.new_figure(len(results), 1, width=9, height=2.8 * len(results))
+    for ax, (name, result) in zip(axes[:, 0], results.items(), strict=True):
+        draw_forces(ax, result.summary, "")
+        ax.axhline(ref["best"]["Cd"], color="k", lw=0.8, ls="--")
+        ax.set_title(name, fontsize=9)
+        ax.set_ylim(-0.5, 4.0)
+        ax.legend(fontsize=8)
+    paths.append(plots.save(fig, out_dir / "forces.png"))
+
+    if CASES[1] in results and results[CASES[1]].final:
+        result = results[CASES[1]]
+        fig, axes = plots.new_figure(1, 1, width=9, height=5)
+        contours = draw_speed(axes[0, 0], result.final, 1.0, 0.5)
+        fig.colorbar(contours, ax=axes[0, 0], label="|u| / U")
+        fig.suptitle(f"{CASES[1]}: speed at t U/D = {result.time:.4g}")
+        paths.append(plots.save(fig, out_dir / "speed.png"))
+    return [str(p) for p in paths]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out-dir", type=Path, default=HERE)
+    parser.add_argument("--runs-dir", type=Path, default=None)
+    parser.add_argument("--spacing", type=float, nargs="*", default=[],
+                        help="dx / D values for the resolution study (non-reflecting case)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        help="an override for every run, e.g. --set time.end=40")
+    args = parser.parse_args()
+    ref = reference()
+    results = {name: run_case(name, args.overrides, args.runs_dir) for name in CASES}
+    figures = {name: compare(r.summary, ref) for name, r in results.items()}
+    rms = [figures[n].get("cp_rms_mean") for n in CASES]
+    cut = rms[0] / rms[1] if all(v for v in rms) else None
+    study = []
+    for spacing in args.spacing:
+        r = run_case(CASES[1], [*args.overrides, f"setup.spacing_ratio={spacing}"],
+                     args.runs_dir, f"{CASES[1]}_dx{spacing:g}")
+        study.append({"spacing_ratio": spacing, **compare(r.summary, ref)})
+    out = {
+        "what": "Re = 40 cylinder, M = 0.1, periodic width 8 D, against OpenFOAM of the same "
+                "geometry (reference/cylinder_re40_w8)",
+        "targets": TARGETS,
+        "cases": figures,
+        "cp_rms_cut_nonreflecting_vs_prescribed": {"ratio": cut,
+                                                   "met": cut is not None
+                                                   and cut >= TARGETS["rms_cut"]},
+        "resolution_study": study,
+        "cp_theta": {name: r.summary.get("cp_theta") for name, r in results.items()},
+        "plots": plot(results, ref, args.out_dir),
+        "provenance": {"git": git_revision(REPO), "core": core_library(),
+                       "version": throughflow.__version__, "python": platform.python_version(),
+                       "machine": platform.machine(), "overrides": args.overrides,
+                       "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds")},
+    }
+    (args.out_dir / "results.json").write_text(json.dumps(out, indent=1, default=float))
+    for name, f in figures.items():
+        print(name, json.dumps({k: v for k, v in f.items() if isinstance(v, dict)}, default=float))
+    print("cp_rms cut:", cut, "math check", math.isfinite(cut or math.nan))
+
+
+if __name__ == "__main__":
+    main()
