@@ -26,6 +26,11 @@ Usage (from the repository root)::
     python validation/cylinder_re40/run.py
     python validation/cylinder_re40/run.py --runs-dir runs/cylinder   # keep the run folders
     python validation/cylinder_re40/run.py --spacing 0.11 0.075 0.05  # add the resolution study
+    python validation/cylinder_re40/run.py --from-runs runs/cylinder   # re-analyse run folders
+
+``--from-runs DIR`` reads the run folders a previous ``--runs-dir DIR`` left (their
+``summary.json`` and last snapshot) instead of running; resolution-study folders there
+(``<case>_dx<spacing>``) are picked up too.
 """
 
 from __future__ import annotations
@@ -35,8 +40,10 @@ import csv
 import datetime as dt
 import json
 import math
+import os
 import platform
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +51,7 @@ import numpy as np
 import throughflow
 from throughflow import plots
 from throughflow.case import load_case
+from throughflow.io.run_dir import load_run
 from throughflow.provenance import core_library, git_revision
 from throughflow.runner import RunResult, run
 from throughflow.setups.cylinder_plots import draw_cp, draw_forces, draw_speed
@@ -118,6 +126,30 @@ def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+@dataclass
+class StoredRun:
+    """The parts of a RunResult the comparison and the plots read, from a run folder."""
+
+    summary: dict[str, Any]
+    boundaries: str
+    final: dict[str, np.ndarray]
+    time: float
+
+
+def stored(path: Path) -> StoredRun:
+    folder = load_run(path)
+    last = folder.snapshot(-1) if folder.snapshots else None
+    return StoredRun(summary=folder.summary,
+                     boundaries=folder.case.get("setup", {}).get("boundaries", "?"),
+                     final=dict(last.arrays) if last is not None else {},
+                     time=float(last.time) if last is not None else math.nan)
+
+
+def from_result(result: RunResult) -> StoredRun:
+    return StoredRun(summary=result.summary, boundaries=result.case.setup.boundaries,
+                     final=result.final, time=result.time)
+
+
 def run_case(name: str, overrides: list[str], runs_dir: Path | None,
              label: str | None = None) -> RunResult:
     case = load_case(REPO / "cases" / f"{name}.toml", overrides)
@@ -126,14 +158,14 @@ def run_case(name: str, overrides: list[str], runs_dir: Path | None,
     return run(case, out_dir=out, progress=sys.stderr.isatty(), raise_on_failure=False)
 
 
-def plot(results: dict[str, RunResult], ref: dict[str, Any], out_dir: Path) -> list[str]:
+def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> list[str]:
     fig, axes = plots.new_figure(1, 1, width=8, height=5)
     ax = axes[0, 0]
     ax.plot(ref["theta"], ref["cp"], "k-", lw=1.5, label="finite volume (OpenFOAM)")
     for name, style in zip(CASES, ({"fmt": "s", "ms": 3, "color": "C3"},
                                    {"fmt": "o", "ms": 3, "color": "C0"}), strict=True):
         if name in results:
-            draw_cp(ax, results[name].summary, results[name].case.setup.boundaries, **style)
+            draw_cp(ax, results[name].summary, results[name].boundaries, **style)
     ax.legend()
     fig.suptitle("Re = 40 cylinder: surface pressure (time mean, RMS error bars)")
     paths = [plots.save(fig, out_dir / "cp_theta.png")]
@@ -165,13 +197,25 @@ def main() -> None:
                         help="dx / D values for the resolution study (non-reflecting case)")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         help="an override for every run, e.g. --set time.end=40")
+    parser.add_argument("--from-runs", type=Path, default=None,
+                        help="re-analyse the run folders in this directory instead of running")
     args = parser.parse_args()
     ref = reference()
-    results = {name: run_case(name, args.overrides, args.runs_dir) for name in CASES}
+    if args.from_runs is not None:
+        results = {name: stored(args.from_runs / name) for name in CASES
+                   if (args.from_runs / name / "summary.json").exists()}
+    else:
+        results = {name: from_result(run_case(name, args.overrides, args.runs_dir))
+                   for name in CASES}
     figures = {name: compare(r.summary, ref) for name, r in results.items()}
-    rms = [figures[n].get("cp_rms_mean") for n in CASES]
+    rms = [figures.get(n, {}).get("cp_rms_mean") for n in CASES]
     cut = rms[0] / rms[1] if all(v for v in rms) else None
     study = []
+    if args.from_runs is not None:
+        for folder in sorted(args.from_runs.glob(f"{CASES[1]}_dx*")):
+            if (folder / "summary.json").exists():
+                summary = stored(folder).summary
+                study.append({"spacing_ratio": summary.get("dx"), **compare(summary, ref)})
     for spacing in args.spacing:
         r = run_case(CASES[1], [*args.overrides, f"setup.spacing_ratio={spacing}"],
                      args.runs_dir, f"{CASES[1]}_dx{spacing:g}")
@@ -186,10 +230,12 @@ def main() -> None:
                                                    and cut >= TARGETS["rms_cut"]},
         "resolution_study": study,
         "cp_theta": {name: r.summary.get("cp_theta") for name, r in results.items()},
+        "source": "run folders in " + str(args.from_runs) if args.from_runs else "runs",
         "plots": plot(results, ref, args.out_dir),
         "provenance": {"git": git_revision(REPO), "core": core_library(),
                        "version": throughflow.__version__, "python": platform.python_version(),
                        "machine": platform.machine(), "overrides": args.overrides,
+                       "cpu_count": os.cpu_count(),
                        "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds")},
     }
     (args.out_dir / "results.json").write_text(json.dumps(out, indent=1, default=float))
