@@ -102,7 +102,8 @@ def steady_measures(result: RunResult, window: float, dx: float) -> dict[str, fl
     the flow itself no longer changes. A run shorter than two windows uses two halves of it
     (``window`` is then the half, and the run does not count as steady).
     """
-    shown = pressure_profiles(result)
+    # an output with no fluid particle left (a run that emptied or blew up) has no profile
+    shown = [s for s in pressure_profiles(result) if len(s[1])]
     t_end = shown[-1][0] if shown else 0.0
     if len(shown) < 3 or t_end <= 0.0:
         return {"change": math.nan, "fluctuation": math.nan, "window": 0.0}
