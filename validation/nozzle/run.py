@@ -476,6 +476,9 @@ def findings(output: dict[str, Any]) -> list[str]:
         r = variants.get(label)
         return "not run" if r is None else pct(r.get(key))
 
+    fixed_h = variants.get("nozzle_subsonic: fixed h = 4/3 dx (not adaptive)") or {}
+    fixed_h_fluid = fixed_h.get("n_fluid", 1) > 0
+
     out = [
         f"- Where the error comes from. At the exit of the subsonic case the total pressure is "
         f"{sub['exit_total_pressure_ratio']:.4f} p0 and the total temperature "
@@ -512,9 +515,14 @@ def findings(output: dict[str, Any]) -> list[str]:
         f"{variant('nozzle_subsonic: alpha 0.1, beta 0, dx = 0.005 L', 'rms_error_pressure')} "
         "in p. A viscosity switch (Morris & Monaghan 1997, Cullen & Dehnen 2010) would keep "
         "alpha for shocks and drop it in smooth compressions; the core has none.",
-        "- h: a fixed h = 4/3 dx (the paper's words read literally) is worse, "
-        f"{variant('nozzle_subsonic: fixed h = 4/3 dx (not adaptive)', 'rms_error_mach')} in M "
-        "(subsonic): at the throat the particles are 2.4 dx apart and a particle then sees "
+        "- h: a fixed h = 4/3 dx (the paper's words read literally) is worse: "
+        + (f"{variant('nozzle_subsonic: fixed h = 4/3 dx (not adaptive)', 'rms_error_mach')} "
+           "in M (subsonic)"
+           if fixed_h_fluid else
+           "the subsonic run drains empty (no fluid particle is left at the end and the "
+           "core raised no error; since the extrapolation's thin-support guard it no longer "
+           "blows up at t = 4.8 as it did, not investigated further)")
+        + ": at the throat the particles are 2.4 dx apart and a particle then sees "
         "only its two nearest neighbours. h = 1.0 spacing (adaptive) is better than 4/3 "
         f"({variant('nozzle_subsonic: h = 1.0 spacing', 'rms_error_mach')} in M): the "
         "viscosity scales with h.",
