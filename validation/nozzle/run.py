@@ -477,7 +477,6 @@ def findings(output: dict[str, Any]) -> list[str]:
         return "not run" if r is None else pct(r.get(key))
 
     fixed_h = variants.get("nozzle_subsonic: fixed h = 4/3 dx (not adaptive)") or {}
-    fixed_h_fluid = fixed_h.get("n_fluid", 1) > 0
 
     out = [
         f"- Where the error comes from. At the exit of the subsonic case the total pressure is "
@@ -518,10 +517,8 @@ def findings(output: dict[str, Any]) -> list[str]:
         "- h: a fixed h = 4/3 dx (the paper's words read literally) is worse: "
         + (f"{variant('nozzle_subsonic: fixed h = 4/3 dx (not adaptive)', 'rms_error_mach')} "
            "in M (subsonic)"
-           if fixed_h_fluid else
-           "the subsonic run drains empty (no fluid particle is left at the end and the "
-           "core raised no error; since the extrapolation's thin-support guard it no longer "
-           "blows up at t = 4.8 as it did, not investigated further)")
+           + (f"; the run stops: {fixed_h.get('error', '').split(':')[0]}"
+              if fixed_h.get("failed") else ""))
         + ": at the throat the particles are 2.4 dx apart and a particle then sees "
         "only its two nearest neighbours. h = 1.0 spacing (adaptive) is better than 4/3 "
         f"({variant('nozzle_subsonic: h = 1.0 spacing', 'rms_error_mach')} in M): the "

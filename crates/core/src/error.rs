@@ -44,6 +44,11 @@ pub enum SimError {
     },
 
     #[error(
+        "no fluid particle is left in the domain at step {step}, t = {time:e}: the outflow zones took the fluid out and the inflow zones did not replace it. Check that each inflow condition's velocity points into the domain and that its zone particles have interior support to extrapolate from (h of at least ~1.3 times the particle spacing)"
+    )]
+    DomainEmptied { step: u64, time: f64 },
+
+    #[error(
         "time step {dt:e} fell below time_step.dt_min = {dt_min:e} at step {step}, t = {time:e} (limited by {limiter}). The run is blowing up or the resolution is too fine for dt_min; lower time_step.dt_min only if the flow is fine"
     )]
     TimeStepTooSmall {

@@ -303,6 +303,13 @@ impl<const D: usize> Simulation<D> {
                 self.time,
             )?;
             self.relax_outflows(dt);
+            // A domain that drained empty has nothing left to compute: say so, not run on.
+            if !self.particles.kind.contains(&ParticleKind::Fluid) {
+                return Err(SimError::DomainEmptied {
+                    step: self.step_count,
+                    time: self.time,
+                });
+            }
         }
         self.check_bounds()?;
         self.next_step = stable_time_step(&self.particles, &self.settings);

@@ -260,3 +260,36 @@ fn a_fluid_particle_leaving_the_box_without_a_zone_is_an_error_naming_it() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_domain_that_drains_empty_is_an_error_not_a_silent_run() {
+    // Only an outflow zone: a cold gas (no pressure to spread it) streams out and nothing
+    // replaces it.
+    let (dx, n) = (0.01, 20);
+    let mut particles = Particles::<1>::new();
+    for i in 0..n + 4 {
+        particles.push(ParticleInit {
+            x: [(i as f64 + 0.5) * dx],
+            v: [1.0],
+            rho: 1.0,
+            e: 1e-12,
+            m: dx,
+            h: 1.7 * dx,
+            kind: ParticleKind::Fluid,
+        });
+    }
+    let cold = (GAMMA - 1.0) * 1e-12;
+    let outlet = zones_1d(4.0 * dx, n as f64 * dx, 1.0, 1.0, cold).remove(1);
+    let sbox = SearchBox::new([0.0], [(n + 4) as f64 * dx], [false]).unwrap();
+    let mut sim = Simulation::with_zones(
+        particles,
+        common::settings(KernelCorrection::None),
+        sbox,
+        vec![outlet],
+    )
+    .unwrap();
+    let err = sim.advance(10.0, None).expect_err("must stop");
+    let msg = err.to_string();
+    assert!(msg.contains("no fluid particle is left"), "{msg}");
+    assert!(sim.time() < 1.0, "it ran on to t = {}", sim.time());
+}
