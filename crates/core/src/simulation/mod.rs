@@ -8,6 +8,8 @@
 //! 5. rates pass;
 //! 6. correct velocity, density and energy; check the state; next time step from the rates.
 
+mod checks;
+
 use std::collections::HashMap;
 
 use rayon::prelude::*;
@@ -21,7 +23,7 @@ use crate::boundary::wall_force::{wall_force, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
 
 use crate::correction::BonetLok;
-use crate::error::{ParticleReport, SimError};
+use crate::error::SimError;
 use crate::integrate::leapfrog::{correct, drift_and_predict};
 use crate::integrate::{stable_time_step, TimeStepLimit};
 use crate::kernel::CubicSpline;
@@ -92,7 +94,7 @@ impl<const D: usize> Simulation<D> {
         zones: Vec<Zone<D>>,
     ) -> Result<Self, SimError> {
         settings.validate()?;
-        validate_particles(&particles)?;
+        checks::validate_particles(&particles)?;
         if settings.duct.is_some() && D != 1 {
             return Err(SimError::InvalidInput(format!(
                 "duct_area is the quasi-one-dimensional model: it needs dimension 1, not {D}"
@@ -147,7 +149,7 @@ impl<const D: usize> Simulation<D> {
             },
         };
         sim.update_state()?;
-        let rates = sim.evaluate_rates()?;
+        let rates = sim.evaluate_rates(true)?;
         for (i, r) in rates.iter().enumerate() {
             sim.particles.drho[i] = r.drho;
             sim.particles.dv[i] = r.dv;
@@ -273,11 +275,12 @@ impl<const D: usize> Simulation<D> {
         drift_and_predict(&mut self.particles, dt, &mut previous);
         self.move_inflow_zones(dt);
         self.update_state()?;
-        let rates = self.evaluate_rates()?;
+        let two = self.settings.time_step.scheme == StepScheme::TwoEvaluations;
+        let rates = self.evaluate_rates(!two)?;
         correct(&mut self.particles, dt, &previous, &rates);
         self.previous_rates = previous;
         self.update_equation_of_state();
-        if self.settings.time_step.scheme == StepScheme::TwoEvaluations {
+        if two {
             // Rates of the corrected state at the same positions: the neighbour lists stand.
             let rates = self.rates_at_current_positions(true);
             for (i, r) in rates.iter().enumerate() {
@@ -351,8 +354,9 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Neighbour search, then the rates at the current positions and state.
-    fn evaluate_rates(&mut self) -> Result<Vec<Rate<D>>, SimError> {
+    /// Neighbour search, then the rates at the current positions and state (`last`: this
+    /// evaluation ends the step, see `rates_at_current_positions`).
+    fn evaluate_rates(&mut self, last: bool) -> Result<Vec<Rate<D>>, SimError> {
         self.radii.clear();
         self.radii.extend(
             self.particles
@@ -366,13 +370,15 @@ impl<const D: usize> Simulation<D> {
             &self.radii,
             &mut self.neighbors,
         )?;
-        Ok(self.rates_at_current_positions(true))
+        Ok(self.rates_at_current_positions(last))
     }
 
-    /// Zone conditions (when `apply_zones`), correction pass and rates pass, with the
-    /// neighbour lists of the last search.
-    fn rates_at_current_positions(&mut self, apply_zones: bool) -> Vec<Rate<D>> {
-        if apply_zones && !self.zones.is_empty() {
+    /// Zone conditions, wall states, correction pass and rates pass, with the neighbour
+    /// lists of the last search. When the evaluation is the step's `last`, the force on the
+    /// walls is measured too (it describes the state the step ends in; an earlier
+    /// evaluation's would be overwritten unread).
+    fn rates_at_current_positions(&mut self, last: bool) -> Vec<Rate<D>> {
+        if !self.zones.is_empty() {
             self.apply_conditions();
         }
         if self.has_walls {
@@ -405,7 +411,7 @@ impl<const D: usize> Simulation<D> {
                 .has_walls
                 .then_some(self.wall_viscous_velocity.as_slice()),
         };
-        if self.has_walls {
+        if self.has_walls && last {
             self.wall_force = wall_force(&inputs, self.wall_force_gauge);
         }
         compute_rates(&inputs)
@@ -568,109 +574,4 @@ impl<const D: usize> Simulation<D> {
             }
         }
     }
-
-    /// A fluid particle outside the domain box on a non-periodic axis (one with hi > lo) left
-    /// other than through a zone: an error naming it. (Zone particles live outside the box.)
-    fn check_bounds(&self) -> Result<(), SimError> {
-        let p = &self.particles;
-        let sbox = &self.sbox;
-        let bounded: Vec<usize> = (0..D)
-            .filter(|&k| !sbox.periodic[k] && sbox.hi[k] > sbox.lo[k])
-            .collect();
-        if bounded.is_empty() {
-            return Ok(());
-        }
-        let mut bad = Vec::new();
-        for i in 0..p.len() {
-            if p.kind[i] != ParticleKind::Fluid {
-                continue;
-            }
-            for &k in &bounded {
-                let x = p.x[i][k];
-                if (x < sbox.lo[k] || x > sbox.hi[k]) && bad.len() < MAX_REPORTED_PARTICLES {
-                    bad.push(ParticleReport {
-                        index: i,
-                        id: p.id[i],
-                        kind: p.kind[i].name(),
-                        position: p.x[i].to_vec(),
-                        quantity: "coordinate outside the domain box",
-                        value: x,
-                    });
-                    break;
-                }
-            }
-        }
-        if bad.is_empty() {
-            return Ok(());
-        }
-        Err(SimError::NonPhysical {
-            step: self.step_count,
-            time: self.time,
-            particles: bad,
-            hint: "a fluid particle left the domain box where there is no zone: put an inflow or outflow zone (or a wall) on that side, or enlarge the domain".to_string(),
-        })
-    }
-
-    /// Stop within one step when anything is non-finite or density/energy non-positive.
-    fn check_state(&self) -> Result<(), SimError> {
-        let p = &self.particles;
-        let mut bad = Vec::new();
-        let mut hint = "";
-        for i in 0..p.len() {
-            let finding = if !p.x[i].iter().all(|v| v.is_finite()) {
-                Some(("position", f64::NAN))
-            } else if !p.v[i].iter().all(|v| v.is_finite()) {
-                Some(("velocity", f64::NAN))
-            } else if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
-                Some(("density", p.rho[i]))
-            } else if !(p.e[i].is_finite() && p.e[i] >= 0.0) {
-                Some(("internal energy", p.e[i]))
-            } else {
-                None
-            };
-            if let Some((quantity, value)) = finding {
-                if bad.is_empty() {
-                    hint = match quantity {
-                        "internal energy" => "a strong expansion or too little artificial viscosity at a shock; reduce time_step.cfl or raise physics.artificial_viscosity",
-                        "density" => "particles pulled apart (tensile instability or a void) or a time step too large; reduce time_step.cfl, switch on physics.repulsion, or refine",
-                        _ => "the time step is too large for the forces; reduce time_step.cfl and time_step.force",
-                    };
-                }
-                if bad.len() < MAX_REPORTED_PARTICLES {
-                    bad.push(ParticleReport {
-                        index: i,
-                        id: p.id[i],
-                        kind: p.kind[i].name(),
-                        position: p.x[i].to_vec(),
-                        quantity,
-                        value,
-                    });
-                }
-            }
-        }
-        if bad.is_empty() {
-            Ok(())
-        } else {
-            Err(SimError::NonPhysical {
-                step: self.step_count,
-                time: self.time,
-                particles: bad,
-                hint: hint.to_string(),
-            })
-        }
-    }
-}
-
-fn validate_particles<const D: usize>(p: &Particles<D>) -> Result<(), SimError> {
-    for i in 0..p.len() {
-        let finite = p.x[i].iter().chain(p.v[i].iter()).all(|v| v.is_finite());
-        if !(finite && p.rho[i] > 0.0 && p.m[i] > 0.0 && p.h[i] > 0.0 && p.e[i] >= 0.0) {
-            return Err(SimError::InvalidInput(format!(
-                "particle {i} has a non-finite position/velocity or non-positive rho, m, h or negative e \
-                 (rho = {}, m = {}, h = {}, e = {}); check the initial condition",
-                p.rho[i], p.m[i], p.h[i], p.e[i]
-            )));
-        }
-    }
-    Ok(())
 }
