@@ -6,7 +6,7 @@ structures of ``throughflow-core`` and back. All validation with helpful message
 ranges and raises ``ValueError`` (bad input) or ``SimulationError`` (the run failed).
 """
 
-from typing import Literal, TypedDict
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -213,6 +213,26 @@ class Simulation:
         """(N, dim) offsets x_m - x_i from each particle to its mirror point in the body's
         surface (read for wall particles only, in the current particle order): the viscous
         terms then see the fluid velocity at x_m reflected about the surface."""
+    def set_max_particles(self, max: int | None = None) -> None:
+        """Stop the run with :class:`SimulationError` when inflow births take the particle
+        count above ``max``; ``None`` lifts the limit. Raises at once if already above."""
+    def state(self) -> dict[str, npt.NDArray[np.generic] | float | int | str]:
+        """Everything the next step depends on (particles of every kind with their rates,
+        zone membership and velocities, evolving condition values, budgets, wall
+        book-keeping, the clock and the next time step), bit for bit; see
+        :mod:`throughflow.io.checkpoint`."""
+    @staticmethod
+    def restore(
+        dim: int,
+        settings: PhysicsSettings,
+        state: dict[str, Any],
+        domain: DomainSettings,
+        threads: int | None = None,
+        zones: list[ZoneSettings] | None = None,
+    ) -> Simulation:
+        """A simulation rebuilt from :meth:`state` and the settings, domain and zones of the
+        case it came from. No rates are re-evaluated, so it takes bitwise the same steps
+        as the simulation the state was taken from would have."""
     def arrays(self) -> dict[str, npt.NDArray[np.generic]]:
         """Copies of the particle arrays: x, v, rho, e, p, c, m, h, kind, id, and ``zone``
         (int32: the index in ``zones`` of each zone particle, -1 outside zones)."""

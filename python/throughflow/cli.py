@@ -72,15 +72,28 @@ def cli() -> None:
 
 @cli.command("run")
 @_case_argument
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               help="Folder for the run's files (created; existing files are replaced).")
+@click.option("--restart", "restart_dir", type=click.Path(file_okay=False, path_type=Path),
+              help="Continue the run in this folder from its newest checkpoint (the same "
+                   "case; only [run] keys may change).")
 @_set_option
 @click.option("--threads", type=click.IntRange(min=0), default=None,
               help="Threads for the solver, 0 for all cores (overrides run.threads).")
 @click.option("--no-progress", is_flag=True, help="Do not show the progress bar.")
-def run_command(case_file: Path, out_dir: Path, overrides: tuple[str, ...], threads: int | None,
-                no_progress: bool) -> None:
-    """Run CASE and write its outputs and summary.json into --out."""
+def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
+                overrides: tuple[str, ...], threads: int | None, no_progress: bool) -> None:
+    """Run CASE and write its outputs and summary.json into --out (or continue the run in
+    --restart DIR)."""
+    if restart_dir is not None and out_dir is not None and out_dir != restart_dir:
+        click.echo(f"error: --restart {restart_dir} continues that folder; drop --out {out_dir} "
+                   "or give the same folder to both", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    out_dir = restart_dir if restart_dir is not None else out_dir
+    if out_dir is None:
+        click.echo("error: say where the run's files go with --out DIR (or continue a run "
+                   "with --restart DIR)", err=True)
+        sys.exit(EXIT_BAD_INPUT)
     overrides_list = list(overrides)
     if threads is not None:  # through the schema, so case.json records it
         overrides_list.append(f"run.threads={threads}")
@@ -91,14 +104,23 @@ def run_command(case_file: Path, out_dir: Path, overrides: tuple[str, ...], thre
         click.echo(f"error: the solver extension throughflow._core is not built ({error}); "
                    "build it with `pip install -e .`", err=True)
         sys.exit(EXIT_FAILED)
+    from throughflow.run_control import RestartError, RunInterrupted
     from throughflow.runner import run
 
     try:
-        result = run(case, out_dir, progress=not no_progress)
+        result = run(case, out_dir, progress=not no_progress, restart=restart_dir is not None)
+    except RestartError as error:
+        click.echo(f"error: {error}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
     except _core.SimulationError as error:
         click.echo(f"error: the simulation of {case_file} failed: {error} (the outputs written "
                    f"before the failure are in {out_dir})", err=True)
         sys.exit(EXIT_FAILED)
+    except RunInterrupted as stop:
+        click.echo(f"stopped by {stop.signal_name} at t = {stop.time:g} (step {stop.step}); "
+                   f"checkpoint written to {stop.checkpoint}. Continue with: throughflow run "
+                   f"{case_file} --restart {out_dir}", err=True)
+        sys.exit(EXIT_INTERRUPTED)
     except KeyboardInterrupt:
         click.echo(f"interrupted; the files written so far in {out_dir} are complete", err=True)
         sys.exit(EXIT_INTERRUPTED)

@@ -25,8 +25,24 @@ from tqdm import tqdm
 import throughflow
 from throughflow.case import Case, load_case
 from throughflow.io import run_dir
+from throughflow.io.checkpoint import (
+    checkpoint_dir,
+    newest_checkpoint,
+    read_checkpoint,
+    read_records,
+    remove_checkpoints,
+    write_record,
+)
 from throughflow.io.run_writer import RunWriter
 from throughflow.io.series import diagnostics_row
+from throughflow.run_control import (
+    CheckpointPolicy,
+    RestartError,
+    RunInterrupted,
+    StopRequests,
+    check_same_case,
+    comparable_case,
+)
 
 # dt_max = inf in the case means "no cap"; the core takes a finite float.
 NO_DT_CAP = 1e300
@@ -140,18 +156,35 @@ class _Progress:
         self.bar.close()
 
 
+def _restored(out_dir: Path, case: Case) -> tuple[dict[str, Any], dict[str, Any], Path]:
+    """The newest checkpoint's core state and runner state, checked against ``case``."""
+    path = newest_checkpoint(out_dir)
+    if path is None:
+        raise RestartError(
+            f"no checkpoint in {checkpoint_dir(out_dir)}: the run in {out_dir} wrote none "
+            f"(one is written every run.checkpoint_wall_seconds of wall time, every "
+            f"run.checkpoint_interval of simulated time, and on SIGINT), or it finished and "
+            f"removed them. Run the case again without --restart")
+    core_state, runner_state = read_checkpoint(path)
+    check_same_case(case, runner_state["case"], path)
+    return core_state, runner_state, path
+
+
 def run(
     case: Case | str | Path,
     out_dir: str | Path | None = None,
     progress: bool = True,
     threads: int | None = None,
     raise_on_failure: bool = True,
+    restart: bool = False,
 ) -> RunResult:
     """Run a case (a :class:`Case` or a path to its TOML file) to ``time.end``.
 
     With ``out_dir`` the run writes its folder (snapshots, ParaView, CSV, plots,
-    ``summary.json``); without, it only returns the :class:`RunResult`. ``threads``
-    overrides ``run.threads`` (0 = all cores).
+    ``summary.json``) and checkpoints (``run.checkpoint_*``) that ``restart=True`` continues
+    from, bitwise as if never stopped; without, it only returns the :class:`RunResult`.
+    ``threads`` overrides ``run.threads`` (0 = all cores). SIGINT or SIGTERM writes a
+    checkpoint and raises :class:`RunInterrupted`.
 
     If the solver stops, the summary (``failed: true``, ``error``, and the set-up's figures
     over the outputs recorded before the failure) and the plots are still written, and the
@@ -164,69 +197,116 @@ def run(
     started = wallclock.perf_counter()
     if not isinstance(case, Case):
         case = load_case(case)
+    if restart and out_dir is None:
+        raise RestartError("a restart continues a run folder: give out_dir")
+    resume = _restored(Path(out_dir), case) if restart else None  # type: ignore[arg-type]
     setup = case.setup_spec
     dim = case.case.dimension
     initial = setup.make_initial(case)
     thread_count = case.run.threads if threads is None else threads
     settings = physics_settings(case)
     settings["duct_area"] = initial.duct_area
-    sim = _core.Simulation(dim, settings, initial.particles(), initial.domain,
-                           thread_count or None, initial.zones or None)
-    if initial.wall_force_gauge is not None:
-        sim.set_wall_force_gauge(initial.wall_force_gauge)
-    if initial.wall_mirror_offsets is not None:
-        sim.set_wall_mirror_offsets(np.ascontiguousarray(initial.wall_mirror_offsets, float))
+    if resume is not None:
+        sim = _core.Simulation.restore(dim, settings, resume[0], initial.domain,
+                                       thread_count or None, initial.zones or None)
+    else:
+        sim = _core.Simulation(dim, settings, initial.particles(), initial.domain,
+                               thread_count or None, initial.zones or None)
+        if initial.wall_force_gauge is not None:
+            sim.set_wall_force_gauge(initial.wall_force_gauge)
+        if initial.wall_mirror_offsets is not None:
+            sim.set_wall_mirror_offsets(
+                np.ascontiguousarray(initial.wall_mirror_offsets, float))
+    sim.set_max_particles(case.run.max_particles)
+    runner_state = resume[1] if resume is not None else {}
 
     has_walls = bool(np.any(initial.kind == _core.kind_codes()["wall"]))
     writer = None
     if out_dir is not None:
         zone_names = tuple(zone["name"] for zone in initial.zones or [])
         writer = RunWriter(out_dir, case.to_dict(), dim, case.output.snapshots,
-                           case.output.paraview, zone_names, walls=has_walls)
+                           case.output.paraview, zone_names, walls=has_walls,
+                           resume=runner_state.get("writer"))
+    checkpoints = CheckpointPolicy(case, writer.path if writer is not None else None,
+                                   runner_state.get("next_checkpoint_time"))
     result = RunResult(case=case, out_dir=Path(out_dir) if out_dir is not None else None,
                        time=sim.time, final={})
     snapshot_attrs = {"case": case.case.name, "version": throughflow.__version__}
     times = output_times(case.time.end, case.time.output_interval)
-    # The last recorded state: (index, step) and whether its snapshot was written.
-    last = {"index": -1, "step": 0, "written": False}
+    # The last recorded state: (index, step) and whether its snapshot was written. A
+    # restart cannot write that snapshot later (the checkpoint holds the state after it).
+    last = {**runner_state.get("last", {"index": -1, "step": 0}), "written": bool(resume)}
+    clock = {"solver_seconds": runner_state.get("solver_seconds", 0.0),
+             "particle_steps": runner_state.get("particle_steps", 0),
+             "earlier_wall_seconds": runner_state.get("wall_seconds", 0.0)}
+
+    def add_to_result(row: dict[str, Any], core_diagnostics: dict[str, Any],
+                      fields: dict[str, np.ndarray]) -> None:
+        result.diagnostics.append(row)
+        result.core_diagnostics.append(core_diagnostics)
+        if setup.snapshot_fields:
+            result.snapshots.append((row["t"], fields))
 
     def record(index: int) -> None:
         arrays = sim.arrays()
         core_diagnostics = sim.diagnostics()
         row = diagnostics_row(core_diagnostics, sim.time, sim.dt, sim.step_count, dim,
                               walls=has_walls)
-        result.diagnostics.append(row)
-        result.core_diagnostics.append(core_diagnostics)
-        if setup.snapshot_fields:
-            result.snapshots.append(
-                (sim.time, {name: arrays[name] for name in setup.snapshot_fields}))
+        fields = {name: arrays[name] for name in setup.snapshot_fields}
+        add_to_result(row, core_diagnostics, fields)
         result.final, result.time = arrays, sim.time
         last.update(index=index, step=sim.step_count, written=False)
         if writer is not None:
+            if checkpoints.enabled:
+                write_record(writer.path, index, row, core_diagnostics, fields)
             writer.write_row(row)
             if index % case.output.snapshot_every == 0 or index == len(times):
                 writer.write_snapshot(arrays, sim.time, sim.step_count, snapshot_attrs)
                 last["written"] = True
 
-    solver_seconds = 0.0
-    particle_steps = 0
+    def checkpoint(next_output: int) -> Path:
+        assert writer is not None
+        return checkpoints.write(sim, {
+            "case": comparable_case(case.to_dict()), "next_output": next_output,
+            "writer": writer.writer_state(), "last": last,
+            "solver_seconds": clock["solver_seconds"],
+            "particle_steps": clock["particle_steps"],
+            "wall_seconds": clock["earlier_wall_seconds"] + wallclock.perf_counter() - started})
+
+    first_output = runner_state.get("next_output", 0)
+    if resume is not None:
+        for record_of in read_records(writer.path, first_output):  # type: ignore[union-attr]
+            add_to_result(*record_of)
+        result.final = sim.arrays()
     bar = _Progress(case, progress)
     failure: Exception | None = None
     try:
-        record(0)
-        for index, t_out in enumerate(times, start=1):
-            while sim.time < t_out:
-                n_particles = sim.n_particles
-                tick = wallclock.perf_counter()
-                try:
-                    taken = sim.advance(until=t_out, max_steps=case.time.progress_every_steps)
-                finally:
-                    solver_seconds += wallclock.perf_counter() - tick
-                particle_steps += taken * n_particles
-                bar.update(sim)
-                if taken == 0:  # the core says it is there; do not spin on round-off
-                    break
-            record(index)
+        with StopRequests() as stop:
+            if first_output == 0:
+                record(0)
+                first_output = 1
+            for index in range(first_output, len(times) + 1):
+                t_out = times[index - 1]
+                while sim.time < t_out:
+                    n_particles = sim.n_particles
+                    tick = wallclock.perf_counter()
+                    try:
+                        taken = sim.advance(until=t_out,
+                                            max_steps=case.time.progress_every_steps)
+                    finally:
+                        clock["solver_seconds"] += wallclock.perf_counter() - tick
+                    clock["particle_steps"] += taken * n_particles
+                    bar.update(sim)
+                    if stop.signal_name is not None:
+                        path = checkpoint(index) if checkpoints.enabled else None
+                        raise RunInterrupted(stop.signal_name, path, sim.time, sim.step_count)
+                    if taken == 0:  # the core says it is there; do not spin on round-off
+                        break
+                    if sim.time < t_out and checkpoints.due(sim.time):
+                        checkpoint(index)
+                record(index)
+                if index < len(times) and checkpoints.due(sim.time):
+                    checkpoint(index + 1)
     except _core.SimulationError as error:
         failure = error
         result.error, result.failure_time = str(error), sim.time
@@ -239,7 +319,9 @@ def run(
         bar.close()
         if writer is not None:
             writer.close()
-    wall_seconds = wallclock.perf_counter() - started
+    wall_seconds = clock["earlier_wall_seconds"] + wallclock.perf_counter() - started
+    solver_seconds = clock["solver_seconds"]
+    particle_steps = clock["particle_steps"]
 
     try:
         figures = setup.summarize(result)
@@ -262,6 +344,7 @@ def run(
         "solver_seconds": solver_seconds,
         "particle_steps_per_second": particle_steps / solver_seconds if solver_seconds else 0.0,
         "threads": sim.threads,
+        **({"restarted_from_step": resume[0]["step_count"]} if resume is not None else {}),
         "version": throughflow.__version__,
         "core_version": _core.version(),
     }
@@ -274,6 +357,8 @@ def run(
                     raise
                 result.summary["plot_error"] = f"{type(error).__name__}: {error}"
         writer.write_summary(result.summary)
+        if failure is None:
+            remove_checkpoints(writer.path)  # finished: nothing left to continue
     if failure is not None and raise_on_failure:
         failure.result = result  # type: ignore[attr-defined]
         raise failure

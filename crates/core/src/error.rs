@@ -49,6 +49,16 @@ pub enum SimError {
     DomainEmptied { step: u64, time: f64 },
 
     #[error(
+        "the particle count reached {count}, above run.max_particles = {max}, at step {step}, t = {time:e}: the inflow zones give birth to more particles than the outflow zones remove. Check that each outflow zone lies across the flow's exit and its condition lets the flow leave; raise run.max_particles if the growth is expected"
+    )]
+    TooManyParticles {
+        count: usize,
+        max: usize,
+        step: u64,
+        time: f64,
+    },
+
+    #[error(
         "time step {dt:e} fell below time_step.dt_min = {dt_min:e} at step {step}, t = {time:e} (limited by {limiter}). The run is blowing up or the resolution is too fine for dt_min; lower time_step.dt_min only if the flow is fine"
     )]
     TimeStepTooSmall {

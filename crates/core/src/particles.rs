@@ -119,6 +119,20 @@ impl<const D: usize> Particles<D> {
         self.next_id
     }
 
+    /// Set the id the next pushed particle gets (a restored checkpoint's); it must be above
+    /// every id in the store, so that ids stay unique.
+    pub fn set_next_id(&mut self, next_id: u64) -> Result<(), String> {
+        match self.id.iter().max() {
+            Some(&max) if next_id <= max => Err(format!(
+                "next id {next_id} is not above the largest id in the store, {max}"
+            )),
+            _ => {
+                self.next_id = next_id;
+                Ok(())
+            }
+        }
+    }
+
     /// Add a particle with a fresh id; returns its index. Pressure, sound speed and rates
     /// start at zero and are filled by the solver before they are used.
     pub fn push(&mut self, init: ParticleInit<D>) -> usize {

@@ -293,3 +293,108 @@ fn a_domain_that_drains_empty_is_an_error_not_a_silent_run() {
     assert!(msg.contains("no fluid particle is left"), "{msg}");
     assert!(sim.time() < 1.0, "it ran on to t = {}", sim.time());
 }
+
+/// A 1D channel with a velocity bump travelling out, births and removals at both zones.
+fn bumped_channel() -> Simulation<1> {
+    let (dx, h, u, length): (f64, f64, f64, f64) = (0.01, 0.017, 0.1, 0.04);
+    let mut particles = Particles::<1>::new();
+    for i in 0..((1.0 + 2.0 * length) / dx).round() as usize {
+        let x: f64 = -length + (i as f64 + 0.5) * dx;
+        particles.push(ParticleInit {
+            x: [x],
+            v: [u + 0.01 * (-((x - 0.5) / 0.1).powi(2)).exp()],
+            rho: 1.0,
+            e: 1.0 / (GAMMA - 1.0),
+            m: dx,
+            h,
+            kind: ParticleKind::Fluid,
+        });
+    }
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.artificial_viscosity = Some(ArtificialViscosity {
+        alpha: 0.1,
+        beta: 0.0,
+        switch: None,
+    });
+    let zones = zones_1d(length, 1.0, u, 1.0, 1.0);
+    Simulation::with_zones(particles, settings, SearchBox::open(), zones).unwrap()
+}
+
+#[test]
+fn a_simulation_rebuilt_from_its_state_steps_on_bitwise() {
+    let mut whole = bumped_channel();
+    let mut split = bumped_channel();
+    whole.advance(1.0, Some(400)).unwrap();
+    split.advance(1.0, Some(150)).unwrap();
+    let born = split.budgets()[0].particles_born;
+    let mut restored = Simulation::from_state(
+        split.settings().clone(),
+        *split.search_box(),
+        zones_1d(0.04, 1.0, 0.1, 1.0, 1.0),
+        split.state(),
+    )
+    .unwrap();
+    restored.advance(1.0, Some(250)).unwrap();
+    assert!(
+        restored.budgets()[0].particles_born > born,
+        "births after the restart"
+    );
+    assert!(restored.budgets()[1].particles_removed > 0);
+    assert_eq!(whole.state(), restored.state());
+}
+
+#[test]
+fn a_state_for_other_zones_is_refused() {
+    let sim = bumped_channel();
+    let one_zone = zones_1d(0.04, 1.0, 0.1, 1.0, 1.0)[..1].to_vec();
+    let err = Simulation::from_state(
+        sim.settings().clone(),
+        *sim.search_box(),
+        one_zone,
+        sim.state(),
+    )
+    .err()
+    .expect("refused");
+    assert!(err.to_string().contains("zone"), "{err}");
+}
+
+#[test]
+fn the_particle_limit_is_an_error_naming_its_key() {
+    let channel = bumped_channel();
+    let inlet_only = zones_1d(0.04, 1.0, 0.1, 1.0, 1.0)[..1].to_vec();
+    let mut state = channel.state();
+    state.budgets.truncate(1);
+    state.zone_velocity.truncate(1);
+    state.zone_conditions.truncate(1);
+    // The outlet's particles become fluid that flows on: births with no removals.
+    state.membership.iter_mut().for_each(|m| {
+        if *m == Some(1) {
+            *m = None
+        }
+    });
+    for (kind, m) in state.particles.kind.iter_mut().zip(&state.membership) {
+        if m.is_none() && *kind == ParticleKind::Outflow {
+            *kind = ParticleKind::Fluid;
+        }
+    }
+    let mut sim = Simulation::from_state(
+        channel.settings().clone(),
+        SearchBox::open(),
+        inlet_only,
+        state,
+    )
+    .unwrap();
+    let n = sim.particles().len();
+    assert!(sim.set_max_particles(Some(n - 1)).is_err());
+    sim.set_max_particles(Some(n + 3)).unwrap();
+    let err = sim.advance(1.0, None).expect_err("stopped");
+    assert!(
+        err.to_string().contains("above run.max_particles = "),
+        "{err}"
+    );
+    assert_eq!(
+        sim.particles().len(),
+        n + 4,
+        "stopped at the first birth past the limit"
+    );
+}

@@ -93,7 +93,7 @@ pub fn particles_from_dict<const D: usize>(d: &Bound<'_, PyDict>) -> PyResult<Pa
     Ok(particles)
 }
 
-fn vectors_to_numpy<'py, const D: usize>(
+pub fn vectors_to_numpy<'py, const D: usize>(
     py: Python<'py>,
     v: &[[f64; D]],
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {

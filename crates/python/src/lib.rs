@@ -3,6 +3,7 @@
 
 use pyo3::prelude::*;
 
+mod checkpoint;
 mod convert;
 mod settings;
 mod simulation;

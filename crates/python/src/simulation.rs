@@ -6,6 +6,7 @@ use pyo3::types::{PyDict, PyList};
 use throughflow_core::diagnostics::global_sums;
 use throughflow_core::{SearchBox, SimError, Simulation};
 
+use crate::checkpoint::{state_from_dict, state_to_dict};
 use crate::convert::{particles_from_dict, particles_to_dict};
 use crate::settings::physics_settings;
 use crate::zones::zones_from_list;
@@ -24,6 +25,31 @@ macro_rules! dispatch {
             AnySimulation::D1($s) => $body,
             AnySimulation::D2($s) => $body,
             AnySimulation::D3($s) => $body,
+        }
+    };
+}
+
+/// `AnySimulation` of dimension `$dim` from `$body`, with `$d` bound as a const to 1, 2 or 3.
+macro_rules! for_dim {
+    ($dim:expr, $d:ident => $body:expr) => {
+        match $dim {
+            1 => AnySimulation::D1({
+                const $d: usize = 1;
+                $body
+            }),
+            2 => AnySimulation::D2({
+                const $d: usize = 2;
+                $body
+            }),
+            3 => AnySimulation::D3({
+                const $d: usize = 3;
+                $body
+            }),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "dim = {other}: the dimension must be 1, 2 or 3"
+                )))
+            }
         }
     };
 }
@@ -103,6 +129,26 @@ fn build<const D: usize>(
         .map_err(to_py_err)
 }
 
+fn restore<const D: usize>(
+    settings: &Bound<'_, PyDict>,
+    state: &Bound<'_, PyDict>,
+    domain: &Bound<'_, PyDict>,
+    zones: Option<&Bound<'_, PyList>>,
+) -> PyResult<Simulation<D>> {
+    let settings = physics_settings(settings)?;
+    let state = state_from_dict::<D>(state)?;
+    let sbox = search_box::<D>(domain)?;
+    let zones = zones_from_list::<D>(zones)?;
+    Simulation::from_state(settings, sbox, zones, state).map_err(to_py_err)
+}
+
+fn thread_pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| PyValueError::new_err(format!("cannot start threads: {e}")))
+}
+
 #[pymethods]
 impl PySimulation {
     #[new]
@@ -115,21 +161,38 @@ impl PySimulation {
         threads: Option<usize>,
         zones: Option<&Bound<'_, PyList>>,
     ) -> PyResult<Self> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.unwrap_or(0))
-            .build()
-            .map_err(|e| PyValueError::new_err(format!("cannot start threads: {e}")))?;
-        let sim = match dim {
-            1 => AnySimulation::D1(build::<1>(settings, particles, domain, zones, &pool)?),
-            2 => AnySimulation::D2(build::<2>(settings, particles, domain, zones, &pool)?),
-            3 => AnySimulation::D3(build::<3>(settings, particles, domain, zones, &pool)?),
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "dim = {other}: the dimension must be 1, 2 or 3"
-                )))
-            }
-        };
+        let pool = thread_pool(threads)?;
+        let sim = for_dim!(dim, D => build::<D>(settings, particles, domain, zones, &pool)?);
         Ok(Self { sim, pool })
+    }
+
+    /// Rebuild a simulation from `state()`'s dict and the case's settings, domain and zones
+    /// (see `_core.pyi`); no rates are re-evaluated, so it steps on bitwise as the original.
+    #[staticmethod]
+    #[pyo3(signature = (dim, settings, state, domain, threads=None, zones=None))]
+    fn restore(
+        dim: usize,
+        settings: &Bound<'_, PyDict>,
+        state: &Bound<'_, PyDict>,
+        domain: &Bound<'_, PyDict>,
+        threads: Option<usize>,
+        zones: Option<&Bound<'_, PyList>>,
+    ) -> PyResult<Self> {
+        let pool = thread_pool(threads)?;
+        let sim = for_dim!(dim, D => restore::<D>(settings, state, domain, zones)?);
+        Ok(Self { sim, pool })
+    }
+
+    /// Everything the next step depends on, as a dict of numpy arrays and scalars.
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        dispatch!(&self.sim, s => state_to_dict(py, &s.state()))
+    }
+
+    /// Stop the run with SimulationError when births take the count above `max` (None: no
+    /// limit).
+    #[pyo3(signature = (max=None))]
+    fn set_max_particles(&mut self, max: Option<usize>) -> PyResult<()> {
+        dispatch!(&mut self.sim, s => s.set_max_particles(max)).map_err(to_py_err)
     }
 
     #[getter]

@@ -158,3 +158,18 @@ class RunSettings(CaseModel):
 
     threads: int = Field(default=0, ge=0, description="the number of threads, 0 for all cores",
                          examples=[0])
+    checkpoint_wall_seconds: float = Field(
+        default=600.0, gt=0, allow_inf_nan=True,
+        description="the wall-clock seconds between checkpoints (inf for none by the clock)",
+        examples=[600.0])
+    checkpoint_interval: float = Field(
+        default=float("inf"), gt=0, allow_inf_nan=True,
+        description="the simulated time between checkpoints (inf for none by simulated time)",
+        examples=[1.0])
+    checkpoints_kept: int = Field(default=2, ge=1,
+                                  description="the number of newest checkpoints kept",
+                                  examples=[2])
+    max_particles: int | None = Field(
+        default=None, ge=1,
+        description="the particle count at which the run stops with an error (none for no "
+                    "limit)", examples=[1000000])

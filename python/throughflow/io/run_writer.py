@@ -47,26 +47,37 @@ class RunWriter:
 
     def __init__(self, path: str | Path, case_tables: dict[str, Any], dim: int,
                  snapshots: bool, paraview: bool, zone_names: tuple[str, ...] = (),
-                 walls: bool = False):
+                 walls: bool = False, resume: dict[str, Any] | None = None):
+        """``resume`` (a checkpoint's ``writer_state()``) continues the files of a run
+        restarted from that checkpoint: what was written after it is dropped."""
         self.path = Path(path)
         self.path.mkdir(parents=True, exist_ok=True)
         self.dim = dim
         self.snapshots = snapshots
         self.paraview = paraview
-        self._remove_stale_outputs()
+        self._snapshot_count = resume["snapshots"] if resume else 0
+        self._remove_stale_outputs(self._snapshot_count)
         self._write_case(case_tables)
-        self.series = SeriesWriter(self.path / run_dir.SERIES_FILE, dim, zone_names, walls)
+        self.series = SeriesWriter(self.path / run_dir.SERIES_FILE, dim, zone_names, walls,
+                                   keep_rows=resume["rows"] if resume else None)
         self.pvd = PvdSeries(self.path / run_dir.PARAVIEW_DIR / run_dir.PVD_FILE) \
             if paraview else None
-        self._snapshot_count = 0
+        if self.pvd is not None and resume:
+            self.pvd.entries = [(float(t), str(f)) for t, f in resume["pvd"]]
 
-    def _remove_stale_outputs(self) -> None:
-        # A folder reused from a longer run would otherwise keep its later snapshots, and
-        # load_run would list them as this run's.
-        for pattern in (f"{run_dir.SNAPSHOT_DIR}/snap_*.h5", f"{run_dir.PARAVIEW_DIR}/snap_*.vtu",
-                        run_dir.SUMMARY_FILE):
+    def writer_state(self) -> dict[str, Any]:
+        """What a checkpoint needs to continue these files (see ``resume``)."""
+        return {"rows": self.series.rows, "snapshots": self._snapshot_count,
+                "pvd": list(self.pvd.entries) if self.pvd is not None else []}
+
+    def _remove_stale_outputs(self, first_stale: int) -> None:
+        # A folder reused from a longer run (or from after the checkpoint of a restarted one)
+        # would otherwise keep its later snapshots, and load_run would list them as this run's.
+        for pattern in (f"{run_dir.SNAPSHOT_DIR}/snap_*.h5", f"{run_dir.PARAVIEW_DIR}/snap_*.vtu"):
             for stale in self.path.glob(pattern):
-                stale.unlink()
+                if int(stale.stem.split("_")[-1]) >= first_stale:
+                    stale.unlink()
+        (self.path / run_dir.SUMMARY_FILE).unlink(missing_ok=True)
 
     def _write_case(self, tables: dict[str, Any]) -> None:
         if tomli_w is not None:

@@ -6,6 +6,8 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from throughflow.io.atomic import atomic_path
+
 AXES = "xyz"
 
 
@@ -66,20 +68,40 @@ class SeriesWriter:
     """Appends rows to the diagnostics CSV, flushing each so a killed run keeps its rows."""
 
     def __init__(self, path: str | Path, dim: int, zone_names: tuple[str, ...] = (),
-                 walls: bool = False):
+                 walls: bool = False, keep_rows: int | None = None):
+        """A new file, or with ``keep_rows`` the existing one cut to its first rows (a
+        restarted run continues it)."""
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file: TextIO = self.path.open("w", newline="", encoding="utf-8")
-        self._writer = csv.DictWriter(self._file,
-                                      fieldnames=diagnostics_columns(dim, zone_names, walls))
+        columns = diagnostics_columns(dim, zone_names, walls)
+        self.rows = 0
+        if keep_rows is not None:
+            self._keep_first_rows(keep_rows, columns)
+            self._file: TextIO = self.path.open("a", newline="", encoding="utf-8")
+            self._writer = csv.DictWriter(self._file, fieldnames=columns)
+            self.rows = keep_rows
+            return
+        self._file = self.path.open("w", newline="", encoding="utf-8")
+        self._writer = csv.DictWriter(self._file, fieldnames=columns)
         self._writer.writeheader()
         self._file.flush()
+
+    def _keep_first_rows(self, count: int, columns: list[str]) -> None:
+        # Bytes, not text: the csv module ends rows with \r\n, which text reading would change.
+        lines = self.path.read_bytes().splitlines(keepends=True) if self.path.exists() else []
+        header = lines[0].decode("utf-8").rstrip("\r\n").split(",") if lines else []
+        if header != columns or len(lines) < count + 1:
+            raise ValueError(f"{self.path} does not hold the {count} rows the checkpoint "
+                             f"was taken after; it cannot be continued")
+        with atomic_path(self.path) as temporary:
+            temporary.write_bytes(b"".join(lines[:count + 1]))
 
     def write(self, row: dict[str, float]) -> None:
         # repr keeps every digit of a float, so conservation can be judged from the CSV.
         self._writer.writerow({key: repr(value) if isinstance(value, float) else value
                                for key, value in row.items()})
         self._file.flush()
+        self.rows += 1
 
     def close(self) -> None:
         self._file.close()

@@ -23,6 +23,13 @@ pub enum Limiter {
 }
 
 impl Limiter {
+    pub const ALL: [Limiter; 4] = [
+        Limiter::Cfl,
+        Limiter::Viscous,
+        Limiter::Force,
+        Limiter::Maximum,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Limiter::Cfl => "CFL (h / (c + |u|))",

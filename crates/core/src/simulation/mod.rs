@@ -8,7 +8,10 @@
 //! 5. rates pass;
 //! 6. correct velocity, density and energy; check the state; next time step from the rates.
 
+mod checkpoint;
 mod checks;
+
+pub use checkpoint::SimulationState;
 
 use std::collections::HashMap;
 
@@ -73,6 +76,8 @@ pub struct Simulation<const D: usize> {
     time: f64,
     step_count: u64,
     next_step: TimeStepLimit,
+    /// The particle count at which a run stops with `TooManyParticles` (None: no limit).
+    max_particles: Option<usize>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -147,6 +152,7 @@ impl<const D: usize> Simulation<D> {
                 dt: f64::INFINITY,
                 limiter: crate::integrate::time_step::Limiter::Maximum,
             },
+            max_particles: None,
         };
         sim.update_state()?;
         let rates = sim.evaluate_rates(true)?;
@@ -230,6 +236,25 @@ impl<const D: usize> Simulation<D> {
         }
         Ok(())
     }
+    /// Stop with `TooManyParticles` when births take the store above `max` particles (None
+    /// lifts the limit). An error now if the store already holds more.
+    pub fn set_max_particles(&mut self, max: Option<usize>) -> Result<(), SimError> {
+        self.max_particles = max;
+        self.check_particle_count()
+    }
+
+    fn check_particle_count(&self) -> Result<(), SimError> {
+        match self.max_particles {
+            Some(max) if self.particles.len() > max => Err(SimError::TooManyParticles {
+                count: self.particles.len(),
+                max,
+                step: self.step_count,
+                time: self.time,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// The time integral of `wall_force` since the start.
     pub fn wall_impulse(&self) -> WallForce<D> {
         self.wall_impulse
@@ -306,6 +331,7 @@ impl<const D: usize> Simulation<D> {
                 self.time,
             )?;
             self.relax_outflows(dt);
+            self.check_particle_count()?;
             // A domain that drained empty has nothing left to compute: say so, not run on.
             if !self.particles.kind.contains(&ParticleKind::Fluid) {
                 return Err(SimError::DomainEmptied {

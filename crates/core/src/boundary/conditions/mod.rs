@@ -92,6 +92,31 @@ impl<const D: usize> Condition<D> {
         }
     }
 
+    /// The part of the condition that evolves during a run (a checkpoint holds it): the
+    /// incoming characteristic of a partially reflecting outflow; nothing for the others.
+    pub fn evolving_state(&self) -> Vec<f64> {
+        match self {
+            Condition::GilesOutflow(c) => vec![c.incoming],
+            _ => Vec::new(),
+        }
+    }
+
+    /// Put back what `evolving_state` returned; a wrong length says what was expected.
+    pub fn restore_evolving_state(&mut self, values: &[f64]) -> Result<(), String> {
+        let expected = self.evolving_state().len();
+        if values.len() != expected {
+            return Err(format!(
+                "condition {} has {expected} evolving values, the checkpoint {}",
+                self.name(),
+                values.len()
+            ));
+        }
+        if let Condition::GilesOutflow(c) = self {
+            c.incoming = values[0];
+        }
+        Ok(())
+    }
+
     /// Whether the condition reads the interior at all (skip the extrapolation if not).
     pub fn needs_interior(&self) -> bool {
         match self {

@@ -1,0 +1,202 @@
+"""Checkpoint and restart: a run killed at any moment (SIGKILL) or stopped (SIGINT) and
+continued with ``--restart`` ends bitwise where an uninterrupted run ends, across inflow
+births and outflow removals; a wrong restart is refused with a message; the particle-count
+limit stops a run with an error."""
+
+import filecmp
+import json
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from throughflow import _core
+from throughflow.case import load_case
+from throughflow.io import checkpoint as ckpt
+from throughflow.io.run_dir import load_run
+from throughflow.runner import physics_settings, run
+
+ROOT = Path(__file__).resolve().parents[1]
+NOZZLE = ROOT / "cases" / "nozzle_subsonic.toml"
+CYLINDER = ROOT / "cases" / "cylinder_re40_nonreflecting.toml"
+# The whole subsonic nozzle (40 time units, about 2000 steps with births and removals at both
+# zones all along) takes about 2 s; a checkpoint every 2 time units.
+NOZZLE_SET = ["output.plots=false", "output.snapshot_every=50", "run.checkpoint_interval=2.0",
+              "run.threads=2"]
+
+
+def cli_run(*args: str, **kwargs) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "throughflow.cli", "run", *args,
+                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, **kwargs)
+
+
+def sets(values: list[str]) -> list[str]:
+    return [arg for value in values for arg in ("--set", value)]
+
+
+def final_snapshot(folder: Path) -> dict[str, np.ndarray]:
+    return load_run(folder).snapshot(-1).arrays
+
+
+def assert_same_run(reference: Path, restarted: Path) -> None:
+    a, b = final_snapshot(reference), final_snapshot(restarted)
+    assert a.keys() == b.keys()
+    for name in a:
+        assert a[name].dtype == b[name].dtype and np.array_equal(a[name], b[name]), name
+    assert filecmp.cmp(reference / "diagnostics.csv", restarted / "diagnostics.csv",
+                       shallow=False)
+    assert [p.name for p in load_run(reference).snapshots] == \
+        [p.name for p in load_run(restarted).snapshots]
+    summary_a = json.loads((reference / "summary.json").read_text())
+    summary_b = json.loads((restarted / "summary.json").read_text())
+    for key in ("rms_error_mach", "rms_error_pressure", "mass_flux_out", "n_steps", "t_end"):
+        assert summary_a[key] == summary_b[key], key
+    assert summary_b["restarted_from_step"] > 0
+    assert not ckpt.checkpoint_dir(restarted).exists()  # a finished run removes them
+
+
+@pytest.fixture(scope="module")
+def reference_run(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("reference")
+    process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
+    out, err = process.communicate(timeout=300)
+    assert process.returncode == 0, err
+    return folder
+
+
+def wait_for_checkpoint(folder: Path, process: subprocess.Popen) -> None:
+    deadline = time.monotonic() + 120
+    while ckpt.newest_checkpoint(folder) is None:
+        assert process.poll() is None, "the run ended before its first checkpoint"
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_sigkill_at_a_random_moment_then_restart_is_bitwise(reference_run, tmp_path,
+                                                           seed) -> None:
+    folder = tmp_path / "killed"
+    process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
+    wait_for_checkpoint(folder, process)
+    time.sleep(random.Random(seed).uniform(0.0, 0.8))
+    process.send_signal(signal.SIGKILL)
+    process.communicate(timeout=60)
+    if process.returncode == 0:
+        pytest.skip("the run finished before the kill (a machine much faster than this one)")
+    assert process.returncode == -signal.SIGKILL
+    killed_at = ckpt.read_checkpoint(ckpt.newest_checkpoint(folder))[0]["step_count"]
+    restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET))
+    out, err = restarted.communicate(timeout=300)
+    assert restarted.returncode == 0, err
+    assert json.loads(out)["restarted_from_step"] == killed_at
+    assert_same_run(reference_run, folder)
+
+
+def test_sigint_writes_a_checkpoint_and_exits_130(reference_run, tmp_path) -> None:
+    folder = tmp_path / "stopped"
+    process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
+    wait_for_checkpoint(folder, process)
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=60)
+    if process.returncode == 0:
+        pytest.skip("the run finished before the signal")
+    assert process.returncode == 130, err
+    assert "stopped by SIGINT" in err and "--restart" in err and "Traceback" not in err
+    assert not (folder / "summary.json").exists()
+    restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
+                        "--threads", "1")  # [run] may change: the core is thread-deterministic
+    out, err = restarted.communicate(timeout=300)
+    assert restarted.returncode == 0, err
+    assert_same_run(reference_run, folder)
+
+
+def test_restart_of_another_case_is_refused_with_the_key(tmp_path) -> None:
+    folder = tmp_path / "run"
+    process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
+    wait_for_checkpoint(folder, process)
+    process.send_signal(signal.SIGINT)
+    process.communicate(timeout=60)
+    if process.returncode == 0:
+        pytest.skip("the run finished before the signal")
+    other = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
+                    "--set", "time_step.cfl=0.2")
+    out, err = other.communicate(timeout=60)
+    assert other.returncode == 2
+    assert "time_step.cfl" in err and "Traceback" not in err
+
+
+def test_restart_without_a_checkpoint_says_so(tmp_path) -> None:
+    process = cli_run(str(NOZZLE), "--restart", str(tmp_path / "nothing"))
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 2
+    assert "no checkpoint" in err and "Traceback" not in err
+
+
+def cylinder_case(*extra: str):
+    return load_case(CYLINDER, ["setup.spacing_ratio=0.25", "time.end=3.0",
+                                "time.output_interval=0.5", "setup.average_from=2.0",
+                                "output.plots=false", "run.threads=2", *extra])
+
+
+def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path) -> None:
+    """Walls (density scales, impulse), Giles zones and births/removals: state() written to
+    a checkpoint file and read back restores a simulation that steps on bitwise."""
+    case = cylinder_case()
+    initial = case.setup_spec.make_initial(case)
+    settings = physics_settings(case)
+
+    def fresh():
+        sim = _core.Simulation(2, settings, initial.particles(), initial.domain, 2,
+                               initial.zones)
+        sim.set_wall_force_gauge(initial.wall_force_gauge)
+        return sim
+
+    whole, split = fresh(), fresh()
+    whole.advance(until=2.0)
+    split.advance(until=2.0, max_steps=whole.step_count // 2)  # the same step sequence
+    ckpt.write_checkpoint(tmp_path, split.state(), {"case": {}}, keep=1)
+    core_state, _ = ckpt.read_checkpoint(ckpt.newest_checkpoint(tmp_path))
+    born_before = [z["particles_born"] for z in split.diagnostics()["zones"]]
+    restored = _core.Simulation.restore(2, settings, core_state, initial.domain, 1,
+                                        initial.zones)
+    restored.advance(until=2.0)
+    a, b = whole.arrays(), restored.arrays()
+    for name in a:
+        assert np.array_equal(a[name], b[name]), name
+    assert whole.diagnostics() == restored.diagnostics()
+    zones = restored.diagnostics()["zones"]
+    assert zones[0]["particles_born"] > born_before[0]  # births after the restart
+    assert zones[1]["particles_removed"] > 0
+
+
+def test_a_damaged_state_is_refused(tmp_path) -> None:
+    case = cylinder_case()
+    initial = case.setup_spec.make_initial(case)
+    settings = physics_settings(case)
+    sim = _core.Simulation(2, settings, initial.particles(), initial.domain, 1, initial.zones)
+    state = sim.state()
+    state["next_id"] = 0
+    with pytest.raises(ValueError, match="next id"):
+        _core.Simulation.restore(2, settings, state, initial.domain, 1, initial.zones)
+    state = sim.state()
+    with pytest.raises(ValueError, match="zones"):
+        _core.Simulation.restore(2, settings, state, initial.domain, 1, initial.zones[:1])
+
+
+def test_the_particle_limit_stops_the_run_with_its_key(tmp_path) -> None:
+    case = cylinder_case()
+    initial = case.setup_spec.make_initial(case)
+    count = len(initial.kind)
+    with pytest.raises(_core.SimulationError, match="run.max_particles"):
+        _core.Simulation(2, physics_settings(case), initial.particles(), initial.domain, 1,
+                         initial.zones).set_max_particles(count - 1)
+    # Births before removals: the count rises past the start's within the first steps.
+    limited = cylinder_case(f"run.max_particles={count}")
+    with pytest.raises(_core.SimulationError, match="above run.max_particles") as failure:
+        run(limited, tmp_path / "limited", progress=False)
+    assert failure.value.result.summary["failed"] is True
