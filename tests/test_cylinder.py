@@ -134,10 +134,9 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
     result = throughflow.run(short(name, *NO_FILES), progress=False)
     summary = result.summary
     assert SUMMARY_KEYS <= summary.keys()
-    # none past the outer wall ring (a particle pressed against the front stagnation point
-    # may sit a fraction of a spacing inside r = D/2; the summary counts those too)
+    # none inside r = D/2 (the wall contact force of the case files keeps them out)
     assert summary["particles_past_wall_ring"] == 0
-    assert summary["particles_inside_body"] <= 2
+    assert summary["particles_inside_body"] == 0
     assert summary["mass_budget_error"] < 1e-12
     assert abs(summary["cl_mean"]) < 1e-6  # the start is mirror-symmetric about y = 0
     assert len(summary["cp_theta"]) == 37 and summary["cp_theta"][0][0] == 0.0

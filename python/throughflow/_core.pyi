@@ -33,6 +33,10 @@ class RepulsionSettings(TypedDict):
 class DensityDiffusionSettings(TypedDict):
     delta: float  # Molteni-Colagrossi coefficient, 0 to 1
 
+class WallContactSettings(TypedDict):
+    strength: float  # D in D ((r0/r)^12 - (r0/r)^4) dx / r^2, a velocity squared
+    range: float  # r0 / the wall particle's spacing
+
 class TimeStepSettings(TypedDict):
     # "two_evaluations" (rates re-evaluated at the corrected state; the default when absent)
     # or "one_evaluation" (half the cost; viscous <= 1/16, slight acoustic growth)
@@ -61,6 +65,7 @@ class PhysicsSettings(TypedDict):
     physical_viscosity: PhysicalViscositySettings | None
     repulsion: RepulsionSettings | None
     density_diffusion: DensityDiffusionSettings | None  # absent or None: off
+    wall_contact: WallContactSettings | None  # absent or None: off
     time_step: TimeStepSettings
     duct_area: DuctAreaSettings | None  # absent or None: no duct
 

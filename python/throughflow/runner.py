@@ -111,6 +111,7 @@ def physics_settings(case: Case) -> dict[str, Any]:
         "repulsion": physics.repulsion.model_dump() if physics.repulsion else None,
         "density_diffusion": physics.density_diffusion.model_dump()
         if physics.density_diffusion else None,
+        "wall_contact": physics.wall_contact.model_dump() if physics.wall_contact else None,
         "duct_area": None,  # set from the set-up's initial state (a nozzle's A(x))
         "time_step": {
             "scheme": step.scheme,

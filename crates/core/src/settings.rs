@@ -51,6 +51,15 @@ pub struct Repulsion {
     pub exponent: f64,
 }
 
+/// Fluid-wall contact force (Monaghan 1994), physics/wall_contact.rs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallContact {
+    /// D, a velocity squared.
+    pub strength: f64,
+    /// r0 / the wall particle's spacing.
+    pub range: f64,
+}
+
 /// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DensityDiffusion {
@@ -121,6 +130,8 @@ pub struct PhysicsSettings {
     pub repulsion: Option<Repulsion>,
     /// Beyond the paper: diffusion of particle-scale density noise.
     pub density_diffusion: Option<DensityDiffusion>,
+    /// Beyond the paper: a contact force that keeps fluid out of walls.
+    pub wall_contact: Option<WallContact>,
     pub time_step: TimeStepControl,
     /// Quasi-1D duct of varying cross-section (1D only); None for plain 1D/2D/3D flow.
     pub duct: Option<DuctArea>,
@@ -180,6 +191,13 @@ impl PhysicsSettings {
                 r.zeta >= 0.0 && r.exponent > 0.0 && r.zeta.is_finite() && r.exponent.is_finite(),
                 "physics.repulsion",
                 "zeta must be >= 0 and exponent > 0",
+            )?;
+        }
+        if let Some(c) = self.wall_contact {
+            require(
+                c.strength > 0.0 && c.strength.is_finite() && c.range > 0.0 && c.range <= 1.0,
+                "physics.wall_contact",
+                "strength must be finite and > 0, range in (0, 1] wall spacings",
             )?;
         }
         if let Some(d) = self.density_diffusion {

@@ -125,3 +125,46 @@ fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it()
         p.p[far]
     );
 }
+
+/// The lowest position the pushed particle of the first fluid row reaches when thrown at the
+/// wall at `speed` (c = 1), over 0.1 time units.
+fn lowest_reach(speed: f64, contact: Option<throughflow_core::settings::WallContact>) -> f64 {
+    let (mut particles, sbox) = channel(20, 10, 4, 0.0);
+    let pushed = 4 * 20 + 7;
+    particles.v[pushed] = [0.0, -speed];
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.wall_contact = contact;
+    let mut sim = Simulation::new(particles, settings, sbox).unwrap();
+    let mut lowest = f64::INFINITY;
+    while sim.time() < 0.1 {
+        sim.advance(0.1, Some(1)).unwrap();
+        let p = sim.particles();
+        let i = p.id.iter().position(|&id| id == pushed as u64).unwrap();
+        lowest = lowest.min(p.x[i][1]);
+    }
+    lowest
+}
+
+#[test]
+fn the_contact_force_turns_back_a_particle_thrown_at_the_wall() {
+    // dx = 0.05: the first fluid row sits at y = dx/2, the top wall row at -dx/2.
+    let dx = 0.05;
+    let contact = throughflow_core::settings::WallContact {
+        strength: 1.0,
+        range: 0.75,
+    };
+    let without = lowest_reach(2.0, None);
+    let with = lowest_reach(2.0, Some(contact));
+    eprintln!("lowest reach: {without} without, {with} with the contact force");
+    // Without it the corrected pressure lets the particle through to the wall row; with it
+    // the particle stops short of the surface's wall side.
+    assert!(
+        without < 0.0,
+        "the plain wall already stops it at {without}"
+    );
+    assert!(
+        with > -0.5 * dx + 0.3 * dx,
+        "reached {with} with the contact force"
+    );
+    assert!(with > without + 0.2 * dx, "{with} vs {without}");
+}

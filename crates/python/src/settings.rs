@@ -7,7 +7,7 @@ use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
     ArtificialViscosity, DensityDiffusion, KernelCorrection, PhysicalViscosity, PhysicsSettings,
-    Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch,
+    Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch, WallContact,
 };
 
 fn required<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -90,6 +90,14 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    let wall_contact = optional_table(d, "wall_contact")?
+        .map(|t| -> PyResult<_> {
+            Ok(WallContact {
+                strength: required(&t, "strength")?,
+                range: required(&t, "range")?,
+            })
+        })
+        .transpose()?;
     let ts = optional_table(d, "time_step")?
         .ok_or_else(|| PyValueError::new_err("settings key 'time_step' is missing"))?;
     // Absent: two evaluations per step (the robust default).
@@ -133,6 +141,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         physical_viscosity,
         repulsion,
         density_diffusion,
+        wall_contact,
         time_step,
         duct,
     };

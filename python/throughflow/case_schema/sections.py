@@ -94,6 +94,19 @@ class DensityDiffusion(CaseModel):
                          examples=[0.1])
 
 
+class WallContact(CaseModel):
+    """``[physics.wall_contact]``: a Lennard-Jones contact force between fluid and wall
+    particles, acting only closer than ``range`` wall spacings (beyond the paper; Monaghan
+    1994): it keeps fluid particles from slipping into a body."""
+
+    strength: float = Field(gt=0, description="the strength D, a velocity squared of the "
+                                              "order of the largest flow speed squared",
+                            examples=[4.0])
+    range: float = Field(default=0.9, gt=0, le=1,
+                         description="the reach r0 in wall particle spacings (fluid particles "
+                                     "in place sit a spacing away)", examples=[0.9])
+
+
 class PhysicsSettings(CaseModel):
     """``[physics]``: which terms are on. An absent sub-table means that term is off."""
 
@@ -108,6 +121,7 @@ class PhysicsSettings(CaseModel):
     physical_viscosity: PhysicalViscosity | None = None
     repulsion: Repulsion | None = None
     density_diffusion: DensityDiffusion | None = None
+    wall_contact: WallContact | None = None
 
 
 class TimeStepSettings(CaseModel):

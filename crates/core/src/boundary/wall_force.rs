@@ -4,8 +4,8 @@
 //! particle a next to wall particles b gets D u_a/Dt contributions
 //! -sum_b m_b Pi_ab grad W~_ab, so the body receives the reaction
 //! F = sum_a m_a sum_{b in walls} m_b Pi_ab grad W~_ab,
-//! split into the pressure part (the pressure factor, with the repulsive term when it is
-//! on), the physical viscous part (eq. 7) and the artificial viscous part.
+//! split into the pressure part (the pressure factor, with the repulsive term and the
+//! wall contact force of physics/wall_contact.rs when they are on), the physical viscous part (eq. 7) and the artificial viscous part.
 //!
 //! Gauge: a uniform pressure exerts no net force on a closed body, but the discrete sum
 //! over an irregular layout (rings blended into a lattice) does not cancel exactly; at low
@@ -88,7 +88,8 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
                     - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
                 for k in 0..D {
                     let g = mass * pair.grad[k];
-                    force.pressure[k] += gauged * g;
+                    // The contact force's reaction counts as pressure (a contact pressure).
+                    force.pressure[k] += gauged * g - p.m[a] * pair.wall_contact * pair.dx[k];
                     force.viscous[k] += pair.viscous * g;
                     force.artificial[k] += pair.artificial * g;
                 }

@@ -12,5 +12,6 @@ pub mod physical_viscosity;
 pub mod pressure;
 pub mod rates;
 pub mod repulsion;
+pub mod wall_contact;
 
 pub use rates::{compute_rates, RateInputs};

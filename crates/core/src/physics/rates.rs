@@ -95,7 +95,7 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
         rate.drho += density_rate(rho_a, mb / p.rho[b], pair.du_dot_grad) + pair.density_diffusion;
         let factor = pair.total();
         for k in 0..D {
-            rate.dv[k] -= mb * factor * pair.grad[k];
+            rate.dv[k] -= mb * factor * pair.grad[k] - pair.wall_contact * pair.dx[k];
         }
         rate.de += 0.5 * mb * factor * pair.du_dot_grad;
         if let Some(correction) = pair.wall_viscous_correction {
@@ -137,6 +137,10 @@ pub(crate) struct PairTerms<const D: usize> {
     pub wall_viscous_correction: Option<f64>,
     /// The density-diffusion contribution to D rho_a/Dt (0 when off).
     pub density_diffusion: f64,
+    /// With b a wall particle and the contact force on: D u_a/Dt gets this times dx.
+    pub wall_contact: f64,
+    /// x_a - x_b (minimum image).
+    pub dx: Vector<D>,
 }
 
 impl<const D: usize> PairTerms<D> {
@@ -216,6 +220,12 @@ pub(crate) fn pair_terms<const D: usize>(
     };
     let wall_viscous_correction =
         mirrored.map(|du| (artificial + viscous) * (dot(&du, &grad) - du_dot_grad));
+    let wall_contact = match settings.wall_contact {
+        Some(contact) if p.kind[b] == ParticleKind::Wall => {
+            contact.coefficient(r, local_spacing::<D>(p.volume(b)))
+        }
+        _ => 0.0,
+    };
     PairTerms {
         grad,
         du_dot_grad,
@@ -224,5 +234,7 @@ pub(crate) fn pair_terms<const D: usize>(
         viscous,
         wall_viscous_correction,
         density_diffusion,
+        wall_contact,
+        dx,
     }
 }
