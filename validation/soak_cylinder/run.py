@@ -1,7 +1,7 @@
 """Long-run soak (issue 7): the Re = 40 cylinder with Giles zones for 1e5 steps.
 
 Runs ``cases/cylinder_re40_nonreflecting.toml`` as ``throughflow run`` would, to about
-485 D/U (1e5 steps at dx = 0.11 D), with outputs every D/U, and logs from its
+490 D/U (just over 1e5 steps at dx = 0.11 D), with outputs every D/U, and logs from its
 ``diagnostics.csv``:
 
 * the mass budget, |(M(t) - M(0)) - (in - out)| / M(0), at every output;
@@ -40,7 +40,7 @@ from throughflow.provenance import git_revision
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 CASE = REPO / "cases" / "cylinder_re40_nonreflecting.toml"
-END = 485.0  # D/U: 1e5 steps at dt = 0.00485 D/U
+END = 490.0  # D/U: just over 1e5 steps (dt is about 0.00488 D/U)
 TARGET_STEPS = 100_000
 WINDOW = 20.0  # D/U, for the Cd windows
 SETTLED = 60.0  # D/U: the wake has settled (the case averages from 60)
@@ -104,6 +104,11 @@ def analyse(folder: Path) -> dict[str, Any]:
                                                 - 1.0),
                    "max_rel_deviation_settled": float(
                        np.max(np.abs(energy[settled] / energy[settled].mean() - 1.0)))},
+        # Falls of the count by more than half an inflow column (73 particles) in one output
+        # interval: see the README (the domain mass ramps up and drops by one column).
+        "count_drops_at": t[1:][np.diff(count) < -36].tolist(),
+        "domain_mass": {"min_settled": float(d["domain_mass"][settled].min()),
+                        "max_settled": float(d["domain_mass"][settled].max())},
         "cd_windows": windows(t, cd, SETTLED, WINDOW),
         "particles_inside_body": summary.get("particles_inside_body"),
         "cd_mean_last_40": summary.get("cd_mean"),

@@ -2,7 +2,9 @@
 
 * ``riemann``: exact 1D Riemann problem for an ideal gas (Toro ch. 4), L1 errors of a
   particle solution against it;
-* ``nozzle``: quasi-1D isentropic nozzle flow and normal shocks.
+* ``nozzle``: quasi-1D isentropic nozzle flow and normal shocks;
+* ``cylinder``: surface pressure, recirculation length and separation angle of a body;
+* ``shedding``: the Strouhal number of a periodic wake from its lift history.
 """
 
 from throughflow.analysis.nozzle import (
