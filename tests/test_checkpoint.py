@@ -200,3 +200,44 @@ def test_the_particle_limit_stops_the_run_with_its_key(tmp_path) -> None:
     with pytest.raises(_core.SimulationError, match="above run.max_particles") as failure:
         run(limited, tmp_path / "limited", progress=False)
     assert failure.value.result.summary["failed"] is True
+
+
+def test_with_both_intervals_off_nothing_is_recorded(tmp_path) -> None:
+    case = load_case(NOZZLE, ["time.end=2.0", "output.plots=false",
+                              "run.checkpoint_wall_seconds=inf", "run.checkpoint_interval=inf"])
+    result = run(case, tmp_path / "run", progress=False)
+    assert not result.failed
+    assert not ckpt.checkpoint_dir(tmp_path / "run").exists()
+
+
+def test_checkpoints_at_a_simulated_interval_keep_the_newest(tmp_path) -> None:
+    """A run with a checkpoint every time unit, stopped by a SIGTERM (simulated: the stop
+    flag reads set from the 61st poll on), keeps only the newest three checkpoints, the last
+    one written at the stop."""
+    case = load_case(NOZZLE, ["time.end=40.0", "output.plots=false",
+                              "run.checkpoint_interval=1.0", "run.checkpoints_kept=3"])
+    from throughflow import runner as runner_module
+
+    class TermAfterSixtyPolls(runner_module.StopRequests):
+        polls = 0
+
+        @property
+        def signal_name(self):
+            TermAfterSixtyPolls.polls += 1
+            return "SIGTERM" if TermAfterSixtyPolls.polls > 60 else None
+
+        @signal_name.setter
+        def signal_name(self, value):
+            pass
+
+    original = runner_module.StopRequests
+    runner_module.StopRequests = TermAfterSixtyPolls
+    try:
+        with pytest.raises(runner_module.RunInterrupted) as stop:
+            run(case, tmp_path / "run", progress=False)
+    finally:
+        runner_module.StopRequests = original
+    kept = sorted(ckpt.checkpoint_dir(tmp_path / "run").glob("checkpoint_*.npz"))
+    assert len(kept) == 3 and stop.value.checkpoint == kept[-1]
+    core, runner_state = ckpt.read_checkpoint(kept[-1])
+    assert core["step_count"] == stop.value.step and runner_state["next_output"] > 0

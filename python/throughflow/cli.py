@@ -117,9 +117,13 @@ def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
                    f"before the failure are in {out_dir})", err=True)
         sys.exit(EXIT_FAILED)
     except RunInterrupted as stop:
-        click.echo(f"stopped by {stop.signal_name} at t = {stop.time:g} (step {stop.step}); "
-                   f"checkpoint written to {stop.checkpoint}. Continue with: throughflow run "
-                   f"{case_file} --restart {out_dir}", err=True)
+        where = f"stopped by {stop.signal_name} at t = {stop.time:g} (step {stop.step})"
+        if stop.checkpoint is None:
+            click.echo(f"{where}; no checkpoint was written (run.checkpoint_wall_seconds and "
+                       f"run.checkpoint_interval are both inf)", err=True)
+        else:
+            click.echo(f"{where}; checkpoint written to {stop.checkpoint}. Continue with: "
+                       f"throughflow run {case_file} --restart {out_dir}", err=True)
         sys.exit(EXIT_INTERRUPTED)
     except KeyboardInterrupt:
         click.echo(f"interrupted; the files written so far in {out_dir} are complete", err=True)

@@ -8,6 +8,7 @@ loop reads as "advance, record, maybe checkpoint".
 from __future__ import annotations
 
 import json
+import math
 import signal
 import threading
 import time as wallclock
@@ -35,7 +36,7 @@ class RunInterrupted(KeyboardInterrupt):
         self.time = time
         self.step = step
         where = f"; checkpoint {checkpoint}" if checkpoint is not None else \
-            " (no output folder, so no checkpoint)"
+            " (no checkpoint: no output folder, or run.checkpoint_* both inf)"
         super().__init__(f"{signal_name} at t = {time:g}, step {step}{where}")
 
 
@@ -81,7 +82,10 @@ class CheckpointPolicy:
 
     @property
     def enabled(self) -> bool:
-        return self.run_path is not None
+        """With an output folder and at least one finite interval (SIGINT then checkpoints
+        too); without, no records are written either."""
+        return self.run_path is not None and (math.isfinite(self.wall_interval)
+                                              or math.isfinite(self.time_interval))
 
     def due(self, sim_time: float) -> bool:
         if not self.enabled:
