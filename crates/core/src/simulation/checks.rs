@@ -1,11 +1,25 @@
 //! The checks after each step: every state finite and positive, fluid inside the domain box,
-//! and the initial particles valid. A failure names the particles and the likely cause.
+//! the particle count under its limit, and the initial particles valid. A failure names the
+//! particles and the likely cause.
 
 use super::{Simulation, MAX_REPORTED_PARTICLES};
 use crate::error::{ParticleReport, SimError};
 use crate::particles::{ParticleKind, Particles};
 
 impl<const D: usize> Simulation<D> {
+    /// Births took the store above `max_particles`: an error that says what to check.
+    pub(super) fn check_particle_count(&self) -> Result<(), SimError> {
+        match self.max_particles {
+            Some(max) if self.particles.len() > max => Err(SimError::TooManyParticles {
+                count: self.particles.len(),
+                max,
+                step: self.step_count,
+                time: self.time,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// A fluid particle outside the domain box on a non-periodic axis (one with hi > lo) left
     /// other than through a zone: an error naming it. (Zone particles live outside the box.)
     pub(super) fn check_bounds(&self) -> Result<(), SimError> {

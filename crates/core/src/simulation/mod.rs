@@ -243,18 +243,6 @@ impl<const D: usize> Simulation<D> {
         self.check_particle_count()
     }
 
-    fn check_particle_count(&self) -> Result<(), SimError> {
-        match self.max_particles {
-            Some(max) if self.particles.len() > max => Err(SimError::TooManyParticles {
-                count: self.particles.len(),
-                max,
-                step: self.step_count,
-                time: self.time,
-            }),
-            _ => Ok(()),
-        }
-    }
-
     /// The time integral of `wall_force` since the start.
     pub fn wall_impulse(&self) -> WallForce<D> {
         self.wall_impulse
