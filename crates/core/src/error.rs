@@ -13,6 +13,25 @@ pub struct ParticleReport {
     pub value: f64,
 }
 
+impl ParticleReport {
+    /// The report of particle `i` of the store: `quantity` is what went wrong, `value` its value.
+    pub fn of<const D: usize>(
+        p: &crate::particles::Particles<D>,
+        i: usize,
+        quantity: &'static str,
+        value: f64,
+    ) -> Self {
+        Self {
+            index: i,
+            id: p.id[i],
+            kind: p.kind[i].name(),
+            position: p.x[i].to_vec(),
+            quantity,
+            value,
+        }
+    }
+}
+
 impl std::fmt::Display for ParticleReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(

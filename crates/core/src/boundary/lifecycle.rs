@@ -24,22 +24,6 @@ use crate::particles::{ParticleInit, ParticleKind, Particles};
 /// Zone membership of each particle: `Some(zone index)` for zone particles.
 pub type Membership = Vec<Option<u16>>;
 
-fn report<const D: usize>(
-    p: &Particles<D>,
-    i: usize,
-    quantity: &'static str,
-    value: f64,
-) -> ParticleReport {
-    ParticleReport {
-        index: i,
-        id: p.id[i],
-        kind: p.kind[i].name(),
-        position: p.x[i].to_vec(),
-        quantity,
-        value,
-    }
-}
-
 /// Assign the initial particles to zones by position; their kind becomes the zone's.
 pub fn classify<const D: usize>(
     particles: &mut Particles<D>,
@@ -92,7 +76,7 @@ pub fn apply<const D: usize>(
                 if s >= 0.0 {
                     to_fluid.push(i);
                 } else if s < -zone.length {
-                    bad.push(report(
+                    bad.push(ParticleReport::of(
                         particles,
                         i,
                         "distance upstream of the inflow face",
@@ -114,7 +98,7 @@ pub fn apply<const D: usize>(
                     let s = zone.signed_distance(&particles.x[i]);
                     if s < 0.0 {
                         if s < -zone.length {
-                            bad.push(report(
+                            bad.push(ParticleReport::of(
                                 particles,
                                 i,
                                 "distance beyond the far end of a zone",

@@ -39,14 +39,12 @@ impl<const D: usize> Simulation<D> {
             for &k in &bounded {
                 let x = p.x[i][k];
                 if (x < sbox.lo[k] || x > sbox.hi[k]) && bad.len() < MAX_REPORTED_PARTICLES {
-                    bad.push(ParticleReport {
-                        index: i,
-                        id: p.id[i],
-                        kind: p.kind[i].name(),
-                        position: p.x[i].to_vec(),
-                        quantity: "coordinate outside the domain box",
-                        value: x,
-                    });
+                    bad.push(ParticleReport::of(
+                        p,
+                        i,
+                        "coordinate outside the domain box",
+                        x,
+                    ));
                     break;
                 }
             }
@@ -88,14 +86,7 @@ impl<const D: usize> Simulation<D> {
                     };
                 }
                 if bad.len() < MAX_REPORTED_PARTICLES {
-                    bad.push(ParticleReport {
-                        index: i,
-                        id: p.id[i],
-                        kind: p.kind[i].name(),
-                        position: p.x[i].to_vec(),
-                        quantity,
-                        value,
-                    });
+                    bad.push(ParticleReport::of(p, i, quantity, value));
                 }
             }
         }
