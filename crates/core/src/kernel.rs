@@ -70,6 +70,43 @@ impl<const D: usize> CubicSpline<D> {
 
     /// Gradient with respect to x_a of W(x_a - x_b), given `dx = x_a - x_b` and r = |dx|.
     /// Zero at r = 0 (the kernel is smooth there).
+    /// W(r, h) and dW/dr together, from 1/h: the pair loops' form (no division; the same
+    /// polynomial as `value` and `derivative`).
+    #[inline(always)]
+    pub fn value_and_derivative(r: f64, inverse_h: f64) -> (f64, f64) {
+        let q = r * inverse_h;
+        let (w, dw) = if q < 1.0 {
+            (
+                1.0 - 1.5 * q * q + 0.75 * q * q * q,
+                -3.0 * q + 2.25 * q * q,
+            )
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            (0.25 * t * t * t, -0.75 * t * t)
+        } else {
+            (0.0, 0.0)
+        };
+        let norm = Self::sigma() * Self::h_power(inverse_h);
+        (norm * w, norm * inverse_h * dw)
+    }
+
+    /// grad W = dW/dr dx / r from a derivative already computed (0 at r = 0).
+    #[inline(always)]
+    pub fn gradient_from_derivative(dx: &Vector<D>, r: f64, dw: f64) -> Vector<D> {
+        if r > 0.0 {
+            let scale = dw / r;
+            dx.map(|d| d * scale)
+        } else {
+            [0.0; D]
+        }
+    }
+
+    /// W(r, h) from 1/h.
+    #[inline(always)]
+    pub fn value_from_inverse(r: f64, inverse_h: f64) -> f64 {
+        Self::value_and_derivative(r, inverse_h).0
+    }
+
     #[inline]
     pub fn gradient(dx: &Vector<D>, r: f64, h: f64) -> Vector<D> {
         if r <= 0.0 {
@@ -126,6 +163,22 @@ mod tests {
             assert!((d + 1.0).abs() < 1e-3, "integral of x dW/dx = {d}");
         }
         assert!(o2.abs() < 1e-10 && o3.abs() < 1e-10);
+    }
+
+    #[test]
+    fn the_inverse_h_forms_match_value_and_derivative() {
+        for &r in &[0.0, 0.1, 0.7, 0.999, 1.0, 1.001, 1.5, 1.99, 2.0, 2.5] {
+            let h = 1.3;
+            let (w, dw) = CubicSpline::<2>::value_and_derivative(r * h, 1.0 / h);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (1.0 + b.abs());
+            assert!(close(w, CubicSpline::<2>::value(r * h, h)), "W at q = {r}");
+            assert!(
+                close(dw, CubicSpline::<2>::derivative(r * h, h)),
+                "dW at q = {r}"
+            );
+            let w3 = CubicSpline::<3>::value_from_inverse(r * h, 1.0 / h);
+            assert!(close(w3, CubicSpline::<3>::value(r * h, h)));
+        }
     }
 
     #[test]

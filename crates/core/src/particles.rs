@@ -185,11 +185,39 @@ impl<const D: usize> Particles<D> {
         }
     }
 
+    /// Put the particles in the order `order` (entry t: the index that moves to slot t, each
+    /// index once). Ids travel with their particles; the neighbour search hands out cell
+    /// orders that make memory order follow space (see `Simulation::step`).
+    pub fn permute(&mut self, order: &[u32]) {
+        assert_eq!(order.len(), self.len(), "a permutation of every particle");
+        permute(&mut self.x, order);
+        permute(&mut self.v, order);
+        permute(&mut self.rho, order);
+        permute(&mut self.e, order);
+        permute(&mut self.p, order);
+        permute(&mut self.c, order);
+        permute(&mut self.m, order);
+        permute(&mut self.h, order);
+        permute(&mut self.kind, order);
+        permute(&mut self.id, order);
+        permute(&mut self.drho, order);
+        permute(&mut self.dv, order);
+        permute(&mut self.de, order);
+        permute(&mut self.alpha, order);
+        permute(&mut self.dalpha, order);
+        permute(&mut self.lattice_volume, order);
+    }
+
     /// The particle's volume m / rho.
     #[inline]
     pub fn volume(&self, i: usize) -> f64 {
         self.m[i] / self.rho[i]
     }
+}
+
+/// `values[t] = old values[order[t]]`.
+pub fn permute<T: Copy>(values: &mut Vec<T>, order: &[u32]) {
+    *values = order.iter().map(|&i| values[i as usize]).collect();
 }
 
 #[cfg(test)]
@@ -224,6 +252,23 @@ mod tests {
         }
         assert_eq!(p.push(init(9.0)), 3);
         assert_eq!(p.id[3], 5, "ids are never reused");
+    }
+
+    #[test]
+    fn permute_moves_every_field_with_its_id() {
+        let mut p = Particles::<1>::new();
+        for k in 0..4 {
+            let i = p.push(init(k as f64));
+            p.drho[i] = 10.0 * k as f64;
+        }
+        p.permute(&[2, 0, 3, 1]);
+        assert_eq!(p.id, vec![2, 0, 3, 1]);
+        for i in 0..4 {
+            assert_eq!(p.x[i][0], p.id[i] as f64);
+            assert_eq!(p.drho[i], 10.0 * p.id[i] as f64);
+        }
+        assert_eq!(p.push(init(4.0)), 4);
+        assert_eq!(p.id[4], 4, "the next id is untouched");
     }
 
     #[test]

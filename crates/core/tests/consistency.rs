@@ -5,6 +5,7 @@ mod common;
 
 use throughflow_core::correction::{rkpm_weights, BonetLok, RkpmSample};
 use throughflow_core::kernel::CubicSpline;
+use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::settings::KernelCorrection;
 use throughflow_core::vector::norm;
 use throughflow_core::{SearchBox, Simulation};
@@ -23,7 +24,13 @@ fn corrected_gradient_is_exact<const D: usize>(n: usize) {
     let radii: Vec<f64> = particles.h.iter().map(|&h| 2.0 * h).collect();
     let list = brute_force_neighbor_list(&sbox, &particles.x, &radii).unwrap();
     let mut corr = BonetLok::<D>::default();
-    corr.compute(&particles, &list, &sbox, |_| true);
+    corr.compute(
+        &particles,
+        &ParticleFactors::of(&particles),
+        &list,
+        &sbox,
+        |_| true,
+    );
     assert_eq!(corr.singular_count, 0);
     let g = [0.7, -1.3, 0.4];
     let mut worst: f64 = 0.0;

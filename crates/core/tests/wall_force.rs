@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 
 use throughflow_core::boundary::wall_force::{wall_force, WallForce};
 use throughflow_core::correction::BonetLok;
+use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::physics::RateInputs;
 use throughflow_core::settings::{KernelCorrection, PhysicalViscosity};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox};
@@ -59,7 +60,13 @@ fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) 
     settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
     let mut bonet_lok = BonetLok::default();
     let kinds = &particles.kind;
-    bonet_lok.compute(particles, &neighbors, &sbox, |i| kinds[i].has_rates());
+    bonet_lok.compute(
+        particles,
+        &ParticleFactors::of(particles),
+        &neighbors,
+        &sbox,
+        |i| kinds[i].has_rates(),
+    );
     wall_force(
         &RateInputs {
             particles,
@@ -69,6 +76,7 @@ fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) 
             correction: (correction == KernelCorrection::BonetLok).then_some(&bonet_lok),
             duct: None,
             wall_viscous_velocity: None,
+            factors: &ParticleFactors::of(particles),
         },
         gauge,
     )

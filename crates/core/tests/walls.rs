@@ -105,8 +105,10 @@ fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it()
     let p0 = sim.particles().p.clone();
     sim.advance(0.01, None).unwrap(); // it moves about 0.2 dx
     let p = sim.particles();
-    let below = 3 * 20 + 7; // the wall particle under it
-    let far = 3 * 20 + 17;
+    // the store is re-sorted by cell as it runs: find particles by id (= initial index)
+    let index_of = |id: usize| p.id.iter().position(|&i| i == id as u64).unwrap();
+    let (below0, far0) = (3 * 20 + 7, 3 * 20 + 17); // the wall particle under it, one far
+    let (below, far) = (index_of(below0), index_of(far0));
     // its density (the kernel sum) rose, not only its energy (the fluid's, averaged)
     assert!(
         p.rho[below] > 1.003,
@@ -114,13 +116,13 @@ fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it()
         p.rho[below]
     );
     assert!(
-        p.p[below] > p0[below] * 1.005,
+        p.p[below] > p0[below0] * 1.005,
         "wall pressure under the particle {} (was {})",
         p.p[below],
-        p0[below]
+        p0[below0]
     );
     assert!(
-        (p.p[far] / p0[far] - 1.0).abs() < 1e-6,
+        (p.p[far] / p0[far0] - 1.0).abs() < 1e-6,
         "far wall changed: {}",
         p.p[far]
     );

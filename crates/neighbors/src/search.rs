@@ -75,6 +75,38 @@ impl<const D: usize> NeighborSearch<D> {
         radii: &[f64],
         out: &mut NeighborList,
     ) -> Result<(), NeighborError> {
+        if !self.sort(sbox, points, radii)? {
+            out.clear();
+            return Ok(());
+        }
+        self.collect_lists();
+        self.assemble(out);
+        Ok(())
+    }
+
+    /// The cell-major order of `points` without building neighbour lists: entry t is the
+    /// original index of the point at sorted position t (ascending within a cell). A caller
+    /// that stores its points in this order gets neighbours close in memory as well as in
+    /// space. Same input rules and errors as `update`; afterwards `for_each_within` sees
+    /// these points, and the lists of the last `update` are stale until the next one.
+    pub fn cell_order(
+        &mut self,
+        sbox: &SearchBox<D>,
+        points: &[[f64; D]],
+        radii: &[f64],
+    ) -> Result<&[u32], NeighborError> {
+        self.sort(sbox, points, radii)?;
+        Ok(&self.order)
+    }
+
+    /// Validate, build the grid and sort the points into cells; false when there are no
+    /// points. On error the search forgets its previous build.
+    fn sort(
+        &mut self,
+        sbox: &SearchBox<D>,
+        points: &[[f64; D]],
+        radii: &[f64],
+    ) -> Result<bool, NeighborError> {
         let stats = match validate_inputs(sbox, points, radii) {
             Ok(stats) => stats,
             Err(err) => {
@@ -85,15 +117,12 @@ impl<const D: usize> NeighborSearch<D> {
         self.sbox = *sbox;
         if points.is_empty() {
             self.forget_build();
-            out.clear();
-            return Ok(());
+            return Ok(false);
         }
         self.grid = Grid::build(sbox, &stats, points.len());
         self.uniform_radius = (stats.min_radius == stats.max_radius).then_some(stats.max_radius);
         self.sort_into_cells(points, radii);
-        self.collect_lists();
-        self.assemble(out);
-        Ok(())
+        Ok(true)
     }
 
     /// Number of points of the last successful build.

@@ -26,7 +26,6 @@ use rayon::prelude::*;
 
 use crate::particles::ParticleKind;
 use crate::physics::rates::{pair_terms, RateInputs};
-use crate::physics::repulsion::local_spacing;
 use crate::vector::Vector;
 
 /// The force on all wall particles, by model.
@@ -76,13 +75,12 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
             if !p.kind[a].has_rates() {
                 return force;
             }
-            let spacing_a = local_spacing::<D>(p.volume(a));
             for &b in inputs.neighbors.neighbors(a) {
                 let b = b as usize;
                 if p.kind[b] != ParticleKind::Wall {
                     continue;
                 }
-                let pair = pair_terms(inputs, a, spacing_a, b);
+                let pair = pair_terms(inputs, a, b);
                 let mass = p.m[a] * p.m[b];
                 let gauged = pair.pressure
                     - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));

@@ -17,6 +17,7 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 
 use crate::kernel::CubicSpline;
 use crate::particles::Particles;
+use crate::physics::particle_factors::ParticleFactors;
 use crate::vector::{identity, invert, mat_vec, norm, Matrix, Vector};
 
 /// Pivot tolerance below which M_a counts as singular (too few or collinear neighbours);
@@ -27,6 +28,8 @@ const SINGULAR_TOLERANCE: f64 = 1e-10;
 #[derive(Clone, Debug, Default)]
 pub struct BonetLok<const D: usize> {
     pub shepard: Vec<f64>,
+    /// 1 / S, so that the pair loops multiply.
+    pub inverse_shepard: Vec<f64>,
     pub grad_shepard: Vec<Vector<D>>,
     pub inverse_moment: Vec<Matrix<D>>,
     /// Particles whose moment matrix was singular this pass.
@@ -46,6 +49,7 @@ impl<const D: usize> BonetLok<D> {
     pub fn compute<F>(
         &mut self,
         particles: &Particles<D>,
+        factors: &ParticleFactors,
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
         needed: F,
@@ -57,7 +61,7 @@ impl<const D: usize> BonetLok<D> {
             .into_par_iter()
             .map(|a| {
                 if needed(a) {
-                    correct_one(particles, neighbors, sbox, a)
+                    correct_one(particles, factors, neighbors, sbox, a)
                 } else {
                     ParticleCorrection {
                         shepard: 1.0,
@@ -69,11 +73,13 @@ impl<const D: usize> BonetLok<D> {
             })
             .collect();
         self.shepard.clear();
+        self.inverse_shepard.clear();
         self.grad_shepard.clear();
         self.inverse_moment.clear();
         self.singular_count = 0;
         for r in results {
             self.shepard.push(r.shepard);
+            self.inverse_shepard.push(1.0 / r.shepard);
             self.grad_shepard.push(r.grad_shepard);
             self.inverse_moment.push(r.inverse_moment);
             self.singular_count += usize::from(r.singular);
@@ -84,11 +90,12 @@ impl<const D: usize> BonetLok<D> {
     /// gradient `grad_w` of the pair (for b = a pass w = W(0) and grad_w = 0).
     #[inline]
     pub fn corrected_gradient(&self, a: usize, w: f64, grad_w: &Vector<D>) -> Vector<D> {
-        let s = self.shepard[a];
+        let inverse_s = self.inverse_shepard[a];
         let gs = &self.grad_shepard[a];
+        let shepard_w = w * inverse_s;
         let mut g = [0.0; D];
         for k in 0..D {
-            g[k] = (grad_w[k] - w / s * gs[k]) / s;
+            g[k] = (grad_w[k] - shepard_w * gs[k]) * inverse_s;
         }
         mat_vec(&self.inverse_moment[a], &g)
     }
@@ -96,6 +103,7 @@ impl<const D: usize> BonetLok<D> {
 
 fn correct_one<const D: usize>(
     particles: &Particles<D>,
+    factors: &ParticleFactors,
     neighbors: &NeighborList,
     sbox: &SearchBox<D>,
     a: usize,
@@ -110,10 +118,10 @@ fn correct_one<const D: usize>(
         let b = b as usize;
         let dx = sbox.displacement(xa, &particles.x[b]);
         let r = norm(&dx);
-        let h = 0.5 * (ha + particles.h[b]);
-        let vb = particles.volume(b);
-        let w = CubicSpline::<D>::value(r, h);
-        let g = CubicSpline::<D>::gradient(&dx, r, h);
+        let inverse_h = factors.inverse_pair_h(ha, particles.h[b], a);
+        let vb = factors.volume[b];
+        let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
+        let g = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
         s += vb * w;
         for i in 0..D {
             gs[i] += vb * g[i];

@@ -20,10 +20,24 @@ impl ArtificialViscosity {
     /// Pi_ab for a pair with `du_dot_dx` = (u_a - u_b).(x_a - x_b) = u_ab . r_ab.
     #[inline]
     pub fn pi(&self, h: f64, c_mean: f64, rho_mean: f64, du_dot_dx: f64, r_squared: f64) -> f64 {
+        let inverse_softened = 1.0 / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h);
+        self.pi_from(h, c_mean, rho_mean, du_dot_dx, inverse_softened)
+    }
+
+    /// `pi` with 1 / (r^2 + eta^2) given (the pair loop computes it once for every term).
+    #[inline(always)]
+    pub fn pi_from(
+        &self,
+        h: f64,
+        c_mean: f64,
+        rho_mean: f64,
+        du_dot_dx: f64,
+        inverse_softened_r_squared: f64,
+    ) -> f64 {
         if du_dot_dx >= 0.0 {
             return 0.0;
         }
-        let phi = h * du_dot_dx / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h);
+        let phi = h * du_dot_dx * inverse_softened_r_squared;
         (-self.alpha * c_mean * phi + self.beta * phi * phi) / rho_mean
     }
 }

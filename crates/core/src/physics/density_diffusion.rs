@@ -14,14 +14,14 @@
 //! to a wall has a full support; without them the one-sided sum would turn a density
 //! gradient normal to the wall into a spurious source. Walls themselves get no diffusion.
 
-use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::settings::DensityDiffusion;
 
 impl DensityDiffusion {
     /// The pair's contribution to D rho_a/Dt: `density_difference` = rho_a - rho_b,
     /// `dx_dot_grad` = (x_a - x_b) . grad W_ab (plain gradient), `c` the pair's mean sound
-    /// speed, `volume_b` = m_b / rho_b.
-    #[inline]
+    /// speed, `volume_b` = m_b / rho_b, and 1 / (r^2 + eta^2) (the pair loop shares it with
+    /// the viscosities).
+    #[inline(always)]
     pub fn rate(
         &self,
         h: f64,
@@ -29,10 +29,15 @@ impl DensityDiffusion {
         density_difference: f64,
         volume_b: f64,
         dx_dot_grad: f64,
-        r_squared: f64,
+        inverse_softened_r_squared: f64,
     ) -> f64 {
-        2.0 * self.delta * h * c * volume_b * density_difference * dx_dot_grad
-            / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h)
+        2.0 * self.delta
+            * h
+            * c
+            * volume_b
+            * density_difference
+            * dx_dot_grad
+            * inverse_softened_r_squared
     }
 }
 
@@ -45,8 +50,8 @@ mod tests {
         let d = DensityDiffusion { delta: 0.1 };
         // a at x = 0 denser than b at x = -0.5 (dx = x_a - x_b = 0.5, grad W_ab along -dx)
         let dx_dot_grad = -0.3;
-        assert!(d.rate(1.0, 1.0, 0.1, 1.0, dx_dot_grad, 0.25) < 0.0);
-        assert!(d.rate(1.0, 1.0, -0.1, 1.0, dx_dot_grad, 0.25) > 0.0);
-        assert_eq!(d.rate(1.0, 1.0, 0.0, 1.0, dx_dot_grad, 0.25), 0.0);
+        assert!(d.rate(1.0, 1.0, 0.1, 1.0, dx_dot_grad, 1.0 / 0.26) < 0.0);
+        assert!(d.rate(1.0, 1.0, -0.1, 1.0, dx_dot_grad, 1.0 / 0.26) > 0.0);
+        assert_eq!(d.rate(1.0, 1.0, 0.0, 1.0, dx_dot_grad, 1.0 / 0.26), 0.0);
     }
 }

@@ -23,7 +23,27 @@ impl PhysicalViscosity {
         du_dot_dx: f64,
         r_squared: f64,
     ) -> f64 {
-        -Self::factor(dim) * self.mu * (1.0 / rho_a + 1.0 / rho_b) / (rho_a + rho_b) * du_dot_dx
-            / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h)
+        self.pi_from(
+            dim,
+            1.0 / rho_a + 1.0 / rho_b,
+            rho_a + rho_b,
+            du_dot_dx,
+            1.0 / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h),
+        )
+    }
+
+    /// Pi_ab from factors the pair loop already holds: 1/rho_a + 1/rho_b, rho_a + rho_b
+    /// and 1 / (r^2 + eta^2) (one division left).
+    #[inline(always)]
+    pub fn pi_from(
+        &self,
+        dim: usize,
+        inverse_density_sum: f64,
+        density_sum: f64,
+        du_dot_dx: f64,
+        inverse_softened_r_squared: f64,
+    ) -> f64 {
+        -Self::factor(dim) * self.mu * inverse_density_sum * du_dot_dx * inverse_softened_r_squared
+            / density_sum
     }
 }

@@ -5,8 +5,15 @@
 //! gradient; with the Bonet-Lok gradient the sum (self term included) is first-order
 //! consistent: it reproduces grad(p)/rho for linear p and rho.
 
-/// p_a / rho_a^2 + p_b / rho_b^2.
+/// A particle's half of the pressure factor, p / rho^2, from p and 1/rho (computed once
+/// per particle, physics/particle_factors.rs).
 #[inline]
-pub fn pressure_factor(p_a: f64, rho_a: f64, p_b: f64, rho_b: f64) -> f64 {
-    p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)
+pub fn pressure_half(p: f64, inverse_rho: f64) -> f64 {
+    p * inverse_rho * inverse_rho
+}
+
+/// p_a / rho_a^2 + p_b / rho_b^2 from the two halves.
+#[inline(always)]
+pub fn pressure_factor(half_a: f64, half_b: f64) -> f64 {
+    half_a + half_b
 }

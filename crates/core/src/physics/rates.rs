@@ -14,9 +14,10 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 use crate::correction::BonetLok;
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
+use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::physics::continuity::density_rate;
+use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::pressure::pressure_factor;
-use crate::physics::repulsion::local_spacing;
 use crate::settings::PhysicsSettings;
 use crate::vector::{dot, norm_squared, Vector};
 
@@ -26,6 +27,8 @@ pub struct RateInputs<'a, const D: usize> {
     pub neighbors: &'a NeighborList,
     pub sbox: &'a SearchBox<D>,
     pub settings: &'a PhysicsSettings,
+    /// 1/rho, p/rho^2, V, V^(1/D) and 1/h of every particle, for the current state.
+    pub factors: &'a ParticleFactors,
     /// Present when the Bonet-Lok correction is on.
     pub correction: Option<&'a BonetLok<D>>,
     /// (A, dA/dx) per particle for a quasi-1D duct: `rho` is then sigma = rho A, `p` is p A.
@@ -75,7 +78,6 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
     let p = inputs.particles;
     let settings = inputs.settings;
     let (ua, rho_a, pa, ca, ha) = (&p.v[a], p.rho[a], p.p[a], p.c[a], p.h[a]);
-    let spacing_a = local_spacing::<D>(p.volume(a));
     let mut rate = Rate::<D>::default();
 
     // Self term of the corrected gradient: grad^ W~_aa != 0 and the pressure sum needs it
@@ -90,9 +92,10 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
 
     for &b in inputs.neighbors.neighbors(a) {
         let b = b as usize;
-        let pair = pair_terms(inputs, a, spacing_a, b);
+        let pair = pair_terms(inputs, a, b);
         let mb = p.m[b];
-        rate.drho += density_rate(rho_a, mb / p.rho[b], pair.du_dot_grad) + pair.density_diffusion;
+        rate.drho += density_rate(rho_a, inputs.factors.volume[b], pair.du_dot_grad)
+            + pair.density_diffusion;
         let factor = pair.total();
         for k in 0..D {
             rate.dv[k] -= mb * factor * pair.grad[k] - pair.wall_contact * pair.dx[k];
@@ -150,23 +153,26 @@ impl<const D: usize> PairTerms<D> {
     }
 }
 
-/// The pair terms of a and b; `spacing_a` is a's local spacing (for the repulsion).
+/// The pair terms of a and b, from the per-particle factors (no division by a
+/// per-particle quantity in the loop).
 #[inline(always)]
 pub(crate) fn pair_terms<const D: usize>(
     inputs: &RateInputs<'_, D>,
     a: usize,
-    spacing_a: f64,
     b: usize,
 ) -> PairTerms<D> {
     let p = inputs.particles;
+    let f = inputs.factors;
     let settings = inputs.settings;
     let dx = inputs.sbox.displacement(&p.x[a], &p.x[b]);
     let r2 = norm_squared(&dx);
     let r = r2.sqrt();
     let h = 0.5 * (p.h[a] + p.h[b]);
-    let raw_grad = CubicSpline::<D>::gradient(&dx, r, h);
+    let inverse_h = f.inverse_pair_h(p.h[a], p.h[b], a);
+    let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
+    let raw_grad = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
     let grad = match inputs.correction {
-        Some(corr) => corr.corrected_gradient(a, CubicSpline::<D>::value(r, h), &raw_grad),
+        Some(corr) => corr.corrected_gradient(a, w, &raw_grad),
         None => raw_grad,
     };
     let (rho_a, rho_b) = (p.rho[a], p.rho[b]);
@@ -188,42 +194,50 @@ pub(crate) fn pair_terms<const D: usize>(
         });
     let du_viscous = mirrored.unwrap_or(du);
     let du_dot_dx = dot(&du_viscous, &dx);
-    let mut pressure = pressure_factor(p.p[a], rho_a, p.p[b], rho_b);
+    let inverse_softened = 1.0 / (r2 + ETA_SQUARED_OVER_H_SQUARED * h * h);
+    let mut pressure = pressure_factor(
+        f.pressure_over_density_squared[a],
+        f.pressure_over_density_squared[b],
+    );
     if let Some(rep) = settings.repulsion {
-        let spacing = 0.5 * (spacing_a + local_spacing::<D>(p.volume(b)));
-        pressure *= 1.0 + rep.relative_strength::<D>(r, h, spacing);
+        let spacing = 0.5 * (f.spacing[a] + f.spacing[b]);
+        pressure *= 1.0 + rep.relative_strength_from::<D>(w, inverse_h, spacing);
     }
     let artificial = settings.artificial_viscosity.map_or(0.0, |av| {
         let strength = 0.5 * (p.alpha[a] + p.alpha[b]) / av.alpha;
         strength
-            * av.pi(
+            * av.pi_from(
                 h,
                 0.5 * (p.c[a] + p.c[b]),
                 0.5 * (rho_a + rho_b),
                 du_dot_dx,
-                r2,
+                inverse_softened,
             )
     });
-    let viscous = settings
-        .physical_viscosity
-        .map_or(0.0, |visc| visc.pi(D, h, rho_a, rho_b, du_dot_dx, r2));
+    let viscous = settings.physical_viscosity.map_or(0.0, |visc| {
+        visc.pi_from(
+            D,
+            f.inverse_density[a] + f.inverse_density[b],
+            rho_a + rho_b,
+            du_dot_dx,
+            inverse_softened,
+        )
+    });
     let density_diffusion = match settings.density_diffusion {
         Some(diffusion) => diffusion.rate(
             h,
             0.5 * (p.c[a] + p.c[b]),
             rho_a - rho_b,
-            p.m[b] / rho_b,
+            f.volume[b],
             dot(&dx, &raw_grad),
-            r2,
+            inverse_softened,
         ),
         _ => 0.0,
     };
     let wall_viscous_correction =
         mirrored.map(|du| (artificial + viscous) * (dot(&du, &grad) - du_dot_grad));
     let wall_contact = match settings.wall_contact {
-        Some(contact) if p.kind[b] == ParticleKind::Wall => {
-            contact.coefficient(r, local_spacing::<D>(p.volume(b)))
-        }
+        Some(contact) if p.kind[b] == ParticleKind::Wall => contact.coefficient(r, f.spacing[b]),
         _ => 0.0,
     };
     PairTerms {

@@ -10,11 +10,22 @@ impl Repulsion {
     /// zeta f_ab: multiply the pressure factor by (1 + this).
     #[inline]
     pub fn relative_strength<const D: usize>(&self, r: f64, h: f64, spacing: f64) -> f64 {
-        let reference = CubicSpline::<D>::value(spacing, h);
+        self.relative_strength_from::<D>(CubicSpline::<D>::value(r, h), 1.0 / h, spacing)
+    }
+
+    /// `relative_strength` from the pair's kernel value `w` = W(r, h) and 1/h.
+    #[inline(always)]
+    pub fn relative_strength_from<const D: usize>(
+        &self,
+        w: f64,
+        inverse_h: f64,
+        spacing: f64,
+    ) -> f64 {
+        let reference = CubicSpline::<D>::value_from_inverse(spacing, inverse_h);
         if reference <= 0.0 {
             return 0.0;
         }
-        let ratio = CubicSpline::<D>::value(r, h) / reference;
+        let ratio = w / reference;
         if self.exponent == 1.0 {
             self.zeta * ratio
         } else {

@@ -142,6 +142,7 @@ impl<const D: usize> Simulation<D> {
             search: NeighborSearch::new(),
             neighbors: NeighborList::default(),
             correction: Default::default(),
+            factors: Default::default(),
             radii: Vec::new(),
             previous_rates: Vec::new(),
             area: Vec::new(),

@@ -30,13 +30,21 @@ use crate::error::SimError;
 use crate::integrate::leapfrog::{correct, drift_and_predict};
 use crate::integrate::{stable_time_step, TimeStepLimit};
 use crate::kernel::CubicSpline;
-use crate::particles::{ParticleKind, Particles};
+use crate::particles::{permute, ParticleKind, Particles};
+use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::rates::{compute_rates, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme};
 
 /// How many bad particles an error report lists.
 const MAX_REPORTED_PARTICLES: usize = 10;
+
+/// Steps between re-sorts of the particle store into the search's cell order. Births append
+/// and removals swap the last particle into the hole, so a long run scatters neighbours
+/// over memory (a shuffled store made a step 2.1x slower at 1e5 particles and 7x at 1e6,
+/// benchmarks/README.md); particles move less than a cell in 20 steps at CFL 0.25, and a
+/// re-sort costs about one cell sort and one copy of the store.
+const REORDER_INTERVAL_STEPS: u64 = 20;
 
 pub struct Simulation<const D: usize> {
     particles: Particles<D>,
@@ -45,6 +53,8 @@ pub struct Simulation<const D: usize> {
     search: NeighborSearch<D>,
     neighbors: NeighborList,
     correction: BonetLok<D>,
+    /// Per-particle factors of the pair terms, refilled at every evaluation.
+    factors: ParticleFactors,
     radii: Vec<f64>,
     previous_rates: Vec<Rate<D>>,
     /// Cross-section A and dA/dx at each particle (quasi-1D duct only; empty otherwise).
@@ -131,6 +141,7 @@ impl<const D: usize> Simulation<D> {
             search: NeighborSearch::new(),
             neighbors: NeighborList::default(),
             correction: BonetLok::default(),
+            factors: ParticleFactors::default(),
             radii: Vec::new(),
             previous_rates: Vec::new(),
             area: Vec::new(),
@@ -284,6 +295,9 @@ impl<const D: usize> Simulation<D> {
 
     /// One step of length `dt`.
     pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        if self.step_count.is_multiple_of(REORDER_INTERVAL_STEPS) {
+            self.reorder_by_cell();
+        }
         let mut previous = std::mem::take(&mut self.previous_rates);
         drift_and_predict(&mut self.particles, dt, &mut previous);
         self.move_inflow_zones(dt);
@@ -333,6 +347,40 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
+    /// Sort the store into the neighbour search's cell order, with everything indexed like it
+    /// (zone membership, the walls' viscous velocities; the rates travel in the store). Ids, and so every id-keyed table, are unaffected;
+    /// the result depends only on the state, so runs stay deterministic and a restored run
+    /// re-sorts at the same steps. On bad positions nothing moves: the search that follows
+    /// reports them.
+    fn reorder_by_cell(&mut self) {
+        self.fill_radii();
+        let Ok(order) = self
+            .search
+            .cell_order(&self.sbox, &self.particles.x, &self.radii)
+        else {
+            return;
+        };
+        if order.iter().enumerate().all(|(t, &i)| i as usize == t) {
+            return;
+        }
+        let order = order.to_vec();
+        self.particles.permute(&order);
+        permute(&mut self.membership, &order);
+        if self.wall_viscous_velocity.len() == order.len() {
+            permute(&mut self.wall_viscous_velocity, &order);
+        }
+    }
+
+    fn fill_radii(&mut self) {
+        self.radii.clear();
+        self.radii.extend(
+            self.particles
+                .h
+                .iter()
+                .map(|&h| CubicSpline::<D>::support(h)),
+        );
+    }
+
     /// Wrap periodic positions, refresh h (when adaptive), p and c.
     fn update_state(&mut self) -> Result<(), SimError> {
         for x in self.particles.x.iter_mut() {
@@ -371,13 +419,7 @@ impl<const D: usize> Simulation<D> {
     /// Neighbour search, then the rates at the current positions and state (`last`: this
     /// evaluation ends the step, see `rates_at_current_positions`).
     fn evaluate_rates(&mut self, last: bool) -> Result<Vec<Rate<D>>, SimError> {
-        self.radii.clear();
-        self.radii.extend(
-            self.particles
-                .h
-                .iter()
-                .map(|&h| CubicSpline::<D>::support(h)),
-        );
+        self.fill_radii();
         self.search.update(
             &self.sbox,
             &self.particles.x,
@@ -398,14 +440,18 @@ impl<const D: usize> Simulation<D> {
         if self.has_walls {
             self.update_walls();
         }
+        self.factors.update(&self.particles);
         let correction = match self.settings.kernel_correction {
             KernelCorrection::None => None,
             KernelCorrection::BonetLok => {
                 let kinds = &self.particles.kind;
-                self.correction
-                    .compute(&self.particles, &self.neighbors, &self.sbox, |i| {
-                        kinds[i].has_rates()
-                    });
+                self.correction.compute(
+                    &self.particles,
+                    &self.factors,
+                    &self.neighbors,
+                    &self.sbox,
+                    |i| kinds[i].has_rates(),
+                );
                 Some(&self.correction)
             }
         };
@@ -419,6 +465,7 @@ impl<const D: usize> Simulation<D> {
             neighbors: &self.neighbors,
             sbox: &self.sbox,
             settings: &self.settings,
+            factors: &self.factors,
             correction,
             duct,
             wall_viscous_velocity: self
