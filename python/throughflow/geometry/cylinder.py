@@ -64,7 +64,9 @@ class CylinderParticles:
     ``fluid_ring`` (N,) ring index of particles born on a fluid ring (0 = innermost), -1 for
     those born on the lattice; ``lattice_x`` and ``lattice_y``: the lattice's column and row
     positions (every column holds exactly ``lattice_y``; an inflow zone copying particles
-    along ``x`` with period ``spacing_x`` reproduces it).
+    along ``x`` with period ``spacing_x`` reproduces it); ``row_spacing_x`` the x spacing of
+    each row (all ``spacing_x`` unless ``row_period`` gave each row its own, and then
+    ``lattice_x`` holds the columns of the finest row only).
 
     Scalars: ``diameter``, ``spacing`` (nominal, rings), ``spacing_x`` (lattice, uniform),
     ``spacing_y`` (lattice, ``None`` when graded), ``blend_radius`` (``r_b``),
@@ -82,6 +84,7 @@ class CylinderParticles:
     fluid_ring: np.ndarray
     lattice_x: np.ndarray
     lattice_y: np.ndarray
+    row_spacing_x: np.ndarray
     diameter: float
     spacing: float
     spacing_x: float
@@ -138,6 +141,7 @@ def cylinder_particles(
     smoothing_length: float | None = None,
     periodic_y: bool = True,
     graded_y: SpacingFunction | None = None,
+    row_period: float | None = None,
     relax_band: float = 3.0,
     relax_range: float = 1.0,
     relax_iterations: int = 100,
@@ -161,6 +165,10 @@ def cylinder_particles(
     - ``graded_y``: a spacing function ``s(y)`` (see :func:`graded_spacing`): the lattice rows
       follow it (``x`` stays uniform at ``~dx`` so every column has the same rows). It must
       equal ``dx`` (within 5%) for ``|y| <= r_b + relax_band dx`` so the blend matches.
+    - ``row_period``: with ``graded_y``, each lattice row takes its own ``x`` spacing, the
+      nearest to its width that divides ``row_period`` (the inflow zone's length), so the
+      cells stay near square where the rows are coarse, and a zone of that length births
+      every row's particles on the row's own lattice. It must divide ``x_max - x_min``.
     - ``relax_band``, ``relax_range``, ``relax_iterations``, ``relax_step``: the blend
       relaxation (particles with ``|r - r_b| < relax_band dx`` move; pairs closer than
       ``relax_range dx`` repel; each step moves a particle by ``relax_step`` times the summed
@@ -233,8 +241,14 @@ def cylinder_particles(
                 "graded_y must give the nominal spacing (within 5%) for |y| <= "
                 f"{reach:.4g} so the lattice matches the rings"
             )
-    lat = tensor_lattice(xs, ys)
-    lat_vol = np.tile(widths * sx, len(xs))
+    if row_period is not None and graded_y is not None:
+        lat, lat_vol, row_spacing_x = _rows(x_min, x_max, ys, widths, float(row_period))
+        xs = x_min + (np.arange(round((x_max - x_min) / row_spacing_x.min())) + 0.5) * (
+            row_spacing_x.min())
+    else:
+        lat = tensor_lattice(xs, ys)
+        lat_vol = np.tile(widths * sx, len(xs))
+        row_spacing_x = np.full(len(ys), sx)
     keep = np.hypot(lat[:, 0], lat[:, 1]) >= r_b
     lat, lat_vol = lat[keep], lat_vol[keep]
 
@@ -278,6 +292,7 @@ def cylinder_particles(
         fluid_ring=fluid_ring,
         lattice_x=xs,
         lattice_y=ys,
+        row_spacing_x=row_spacing_x,
         diameter=D,
         spacing=dx,
         spacing_x=sx,
@@ -288,6 +303,26 @@ def cylinder_particles(
         relax_iterations=relax_iterations,
         region=region,
     )
+
+
+def _rows(x_min: float, x_max: float, ys: np.ndarray, widths: np.ndarray,
+          period: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A lattice whose row k (at ``ys[k]``, ``widths[k]`` tall) has the x spacing
+    ``period / n_k`` nearest to ``widths[k]``: (points, volumes, x spacing per row)."""
+    length = x_max - x_min
+    if not period > 0:
+        raise ValueError(f"row_period must be positive, got {period}")
+    spacing = period / np.maximum(1, np.round(period / widths))
+    cells = np.round(length / spacing)
+    if np.any(np.abs(cells * spacing - length) > 1e-9 * length):
+        raise ValueError(f"row_period {period:.6g} must divide the box length {length:.6g} "
+                         "so that every row tiles it")
+    points, volumes = [], []
+    for y, width, sx, n in zip(ys, widths, spacing, cells.astype(int), strict=True):
+        x = x_min + (np.arange(n) + 0.5) * sx
+        points.append(np.column_stack([x, np.full(n, y)]))
+        volumes.append(np.full(n, width * sx))
+    return np.vstack(points), np.concatenate(volumes), spacing
 
 
 def _relax(

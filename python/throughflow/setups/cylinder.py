@@ -13,8 +13,16 @@ The Reynolds number is rho U D / mu with mu from ``[physics.physical_viscosity]`
 
 Spacing: the lattice spacing dx_x tiles the domain [inflow_x, outflow_x] exactly (the
 nearest to ``spacing_ratio`` D), and each zone is the smallest whole multiple of dx_x that
-covers the support 2h, so a particle born one zone length upstream lands on the lattice
-(the zone then keeps the lattice's rows, graded or not). The rings use the same spacing.
+covers the support 2h, so a particle born one zone length upstream lands on the lattice.
+The rings use the same spacing.
+
+Grading (issue 6, ``coarse_spacing_ratio``): the lattice rows follow a spacing s(y), fine
+(``spacing_ratio``) for |y| <= ``fine_half_width``, coarse for |y| >= ``coarse_from``; each
+row takes the x spacing nearest its height that divides the zone length, and the zone
+length divides the domain, so the zone births every row's particles on the row's own
+lattice and the graded distribution is kept through the run. Lattice particles get h =
+``smoothing_ratio`` times the square root of their cell; the rings and the walls h =
+``smoothing_ratio`` dx.
 
 Boundaries (``boundaries``): "prescribed" (paper set-up (a): u and T at the inlet, p at the
 outlet, the outlet's density and velocity the particles' own or extrapolated), "giles"
@@ -38,7 +46,8 @@ from pydantic import Field
 
 from throughflow.case_schema.base import CaseModel
 from throughflow.case_schema.errors import Problem
-from throughflow.geometry.cylinder import CylinderParticles, cylinder_particles
+from throughflow.geometry.cylinder import FLUID_LATTICE, CylinderParticles, cylinder_particles
+from throughflow.geometry.lattice import graded_spacing
 from throughflow.setups.base import InitialState, Setup, internal_energy, kind_codes
 
 if TYPE_CHECKING:
@@ -66,7 +75,21 @@ class CylinderParams(CaseModel):
                          description="the periodic width in y, in D (y from -width/2 to "
                                      "width/2)", examples=[8.0])
     spacing_ratio: float = Field(default=0.11, gt=0, le=0.25,
-                                 description="the particle spacing dx / D", examples=[0.11])
+                                 description="the particle spacing dx / D (near the body and, "
+                                             "when graded, in the band |y| <= "
+                                             "fine_half_width)", examples=[0.11])
+    coarse_spacing_ratio: float | None = Field(
+        default=None, gt=0, le=0.5,
+        description="grade the lattice rows in y: this spacing / D for |y| >= coarse_from, "
+                    "spacing_ratio for |y| <= fine_half_width, a smooth transition between "
+                    "(rows keep near-square cells; none: uniform)", examples=[0.165])
+    fine_half_width: float = Field(default=1.5, gt=0,
+                                   description="with coarse_spacing_ratio: the half-width (in "
+                                               "D) of the band at the fine spacing",
+                                   examples=[1.5])
+    coarse_from: float = Field(default=3.0, gt=0,
+                               description="with coarse_spacing_ratio: |y| (in D) from which "
+                                           "the spacing is the coarse one", examples=[3.0])
     smoothing_ratio: float = Field(default=2.0, ge=1.5,
                                    description="h / dx (2D needs about 2)", examples=[2.0])
     boundaries: Literal["prescribed", "giles", "partially_reflecting"] = Field(
@@ -122,36 +145,88 @@ def time_unit(case: Case) -> float:
     return case.setup.diameter / case.setup.velocity
 
 
-def lattice_spacing(params: CylinderParams) -> float:
-    """dx_x: the spacing nearest to spacing_ratio D that tiles [inflow_x, outflow_x] D."""
+def graded(params: CylinderParams) -> bool:
+    """Whether the lattice rows are graded in y (``coarse_spacing_ratio`` given)."""
+    return params.coarse_spacing_ratio is not None
+
+
+def _graded_period(params: CylinderParams) -> float:
+    """The zone length of a graded lattice: length / k (k whole), covering the coarsest
+    particles' support 2 h, so that every row's x spacing (length / k / n) tiles the domain
+    [inflow_x, outflow_x] and the zones. Of the k that do, the one whose fine spacing
+    length / k / n comes nearest spacing_ratio D (ties: the shortest zone)."""
     length = (params.outflow_x - params.inflow_x) * params.diameter
-    return length / max(1, round(length / (params.spacing_ratio * params.diameter)))
+    support = 2.0 * params.smoothing_ratio * params.coarse_spacing_ratio * params.diameter
+    target = params.spacing_ratio * params.diameter
+    k_max = max(1, math.floor(length / support + 1e-9))
+
+    def error(k: int) -> float:
+        period = length / k
+        return abs(period / max(1, round(period / target)) / target - 1.0)
+
+    return length / min(range(k_max, max(1, k_max // 2) - 1, -1), key=error)
+
+
+def lattice_spacing(params: CylinderParams) -> float:
+    """dx_x: the spacing nearest to spacing_ratio D that tiles [inflow_x, outflow_x] D (with
+    grading: that divides the zone length, so the fine rows tile it too)."""
+    target = params.spacing_ratio * params.diameter
+    if graded(params):
+        period = _graded_period(params)
+        return period / max(1, round(period / target))
+    length = (params.outflow_x - params.inflow_x) * params.diameter
+    return length / max(1, round(length / target))
 
 
 def zone_length(params: CylinderParams) -> float:
-    """The smallest whole multiple of dx_x covering the support 2h."""
+    """The smallest whole multiple of dx_x covering the support 2h (with grading: the
+    period of every row, covering the coarse particles' support)."""
+    if graded(params):
+        return _graded_period(params)
     dx = lattice_spacing(params)
     return math.ceil(2.0 * params.smoothing_ratio - 1e-9) * dx
 
 
 def smoothing_length(params: CylinderParams) -> float:
+    """h near the body (everywhere, without grading)."""
     return params.smoothing_ratio * lattice_spacing(params)
 
 
 @cache
 def _particles(diameter: float, dx: float, x_min: float, x_max: float, half_width: float,
-               h: float) -> CylinderParticles:
+               h: float, grading: tuple[float, float, float, float] | None) -> CylinderParticles:
+    if grading is None:
+        return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
+                                  smoothing_length=h, periodic_y=True)
+    coarse, y_fine, y_coarse, period = grading
     return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
-                              smoothing_length=h, periodic_y=True)
+                              smoothing_length=h, periodic_y=True,
+                              graded_y=graded_spacing(dx, coarse, y_fine, y_coarse),
+                              row_period=period)
 
 
 def particles(case: Case) -> CylinderParticles:
     """The wall and fluid particles over the domain and both zones (cached per geometry)."""
     params: CylinderParams = case.setup
     D, zone = params.diameter, zone_length(params)
+    grading = None
+    if graded(params):
+        grading = (params.coarse_spacing_ratio * D, params.fine_half_width * D,
+                   params.coarse_from * D, zone)
     return _particles(D, lattice_spacing(params), params.inflow_x * D - zone,
                       params.outflow_x * D + zone, 0.5 * params.width * D,
-                      smoothing_length(params))
+                      smoothing_length(params), grading)
+
+
+def fluid_smoothing_lengths(case: Case, body: CylinderParticles) -> np.ndarray:
+    """h of each fluid particle: h / dx times its local spacing, the square root of its
+    cell for a lattice particle of a graded lattice, dx for the rest (rings, blend)."""
+    params: CylinderParams = case.setup
+    h = np.full(body.n_fluid, smoothing_length(params))
+    if graded(params):
+        on_lattice = body.fluid_kind == FLUID_LATTICE
+        h[on_lattice] = params.smoothing_ratio * np.sqrt(body.fluid_volume[on_lattice])
+    return h
 
 
 def check(case: Case) -> list[Problem]:
@@ -173,6 +248,23 @@ def check(case: Case) -> list[Problem]:
                      f"{2.0 * params.smoothing_ratio * params.spacing_ratio:.3g} D): move it "
                      f"out (e.g. inflow_x = -5, outflow_x = 10, width = 8) or lower "
                      f"setup.smoothing_ratio or setup.spacing_ratio"))
+    if graded(params):
+        if params.coarse_spacing_ratio <= params.spacing_ratio:
+            problems.append(Problem(
+                "setup.coarse_spacing_ratio",
+                f"the coarse spacing {params.coarse_spacing_ratio:g} D is not coarser than "
+                f"spacing_ratio = {params.spacing_ratio:g} D: raise it, or remove it for a "
+                "uniform lattice"))
+        if not params.fine_half_width < params.coarse_from <= 0.5 * params.width:
+            problems.append(Problem(
+                "setup.coarse_from",
+                f"need fine_half_width ({params.fine_half_width:g}) < coarse_from "
+                f"({params.coarse_from:g}) <= width / 2 ({0.5 * params.width:g})"))
+        if params.fine_half_width < reach:
+            problems.append(Problem(
+                "setup.fine_half_width",
+                f"the fine band |y| <= {params.fine_half_width:g} D must hold the ring region "
+                f"and its blend band ({reach:.3g} D): widen it"))
     return problems
 
 
@@ -227,7 +319,8 @@ def make_initial(case: Case) -> InitialState:
         x=x, v=v, rho=rho,
         e=internal_energy(np.full(n, ref["p"]), rho, case.gas.gamma),
         m=rho * volume,
-        h=np.full(n, smoothing_length(params)),
+        h=np.concatenate([fluid_smoothing_lengths(case, body),
+                          np.full(n_wall, smoothing_length(params))]),
         kind=kind,
         domain={"lo": [params.inflow_x * D - zone, -half],
                 "hi": [params.outflow_x * D + zone, half], "periodic": [False, True]},
@@ -249,7 +342,8 @@ def _plot(result: Any, plot_dir: Any) -> list[Any]:
     return plot(result, plot_dir)
 
 
-SNAPSHOT_FIELDS = ("x", "v", "p", "kind")
+# "id" labels the particles by their material coordinate (cylinder_plots.py, Fig. 10).
+SNAPSHOT_FIELDS = ("x", "v", "p", "kind", "id")
 
 SETUP = Setup(
     params=CylinderParams,

@@ -29,6 +29,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from throughflow.analysis import cylinder as measures
+from throughflow.analysis.shedding import shedding
+from throughflow.geometry.lattice import FluidRegion, largest_empty_circle
 from throughflow.setups.base import kind_codes, mass_budget
 from throughflow.setups.cylinder import (
     CylinderParams,
@@ -47,6 +49,8 @@ THETA_STEP = 1.0  # degrees, the surface sampling
 REPORT_STEP = 5  # degrees between cp_theta entries in the summary
 CENTRELINE_LENGTH = 6.0  # in D behind the body, where the recirculation length is sought
 STEADY_WINDOWS = 4  # the steady span is split into this many averaging windows
+# Below this half peak-to-peak lift the wake counts as steady: no Strouhal number is given.
+MIN_SHEDDING_AMPLITUDE = 0.01
 ZONE_COUNTS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone", "face_fallbacks", "unsupported")
 
@@ -148,6 +152,43 @@ def inside_body(result: RunResult) -> tuple[int, int, float]:
     return worst, past, closest / result.case.setup.diameter
 
 
+def shedding_figures(history: dict[str, np.ndarray], start: float) -> dict[str, Any]:
+    """St = f D / U from the lift after ``start`` (spectral peak and crossings), the number
+    of whole periods and the lift amplitude (half peak-to-peak, mean over the periods);
+    ``strouhal`` is None for a wake that does not shed (amplitude < 0.01)."""
+    recent = history["t"] >= start
+    t, cl = history["t"][recent], history["cl"][recent]
+    out: dict[str, Any] = {"strouhal": None, "strouhal_crossings": None, "n_periods": 0,
+                           "cl_amplitude": None}
+    if len(t) < 8 or not np.ptp(cl) > 0:
+        return out
+    found = shedding(t, cl, 1.0, 1.0)  # t is in D / U already
+    out["n_periods"] = found.n_periods
+    out["cl_amplitude"] = found.amplitude if found.n_periods else 0.5 * float(np.ptp(cl))
+    if found.n_periods and found.amplitude >= MIN_SHEDDING_AMPLITUDE:
+        out["strouhal"] = found.strouhal
+        out["strouhal_crossings"] = found.strouhal_crossings
+    return out
+
+
+def wake_hole(result: RunResult) -> float | None:
+    """The largest empty circle (radius in dx near the body) of the last snapshot, over the
+    band at the fine spacing (the whole width without grading) from the inflow face to the
+    outflow face, every particle counting as occupied space."""
+    if not result.snapshots:
+        return None
+    params: CylinderParams = result.case.setup
+    D, dx = params.diameter, lattice_spacing(params)
+    half = 0.5 * params.width * D
+    band = params.fine_half_width * D if params.coarse_spacing_ratio is not None else half
+    region = FluidRegion(params.inflow_x * D, params.outflow_x * D, -band, band,
+                         periodic_y=band >= half, body_radius=0.5 * D)
+    x = result.snapshots[-1][1]["x"]
+    if band < half:  # the points a band's edge circle could touch, across the periodic edge
+        x = np.vstack([x, x + [0.0, 2 * half], x - [0.0, 2 * half]])
+    return largest_empty_circle(x, region, dx).radius / dx
+
+
 def summarize(result: RunResult) -> dict[str, Any]:
     case = result.case
     params: CylinderParams = case.setup
@@ -168,6 +209,7 @@ def summarize(result: RunResult) -> dict[str, Any]:
         figures["cl_rms"] = float(np.sqrt(np.mean(history["cl"][recent] ** 2)))
         samples = _samples(result, start)
         figures.update(_surface_figures(samples, case, ref))
+    figures.update(shedding_figures(history, start))
     change = measures.steady_change(history["t"], history["cd"], params.steady_span,
                                     params.steady_span / STEADY_WINDOWS)
     worst, past, closest = inside_body(result)
@@ -177,6 +219,7 @@ def summarize(result: RunResult) -> dict[str, Any]:
                     and not result.failed),
         steady_change=change,
         particles_inside_body=worst,
+        largest_hole_dx=wake_hole(result),
         particles_past_wall_ring=past,
         min_fluid_radius=closest,
         mass_budget_error=mass_budget(result),

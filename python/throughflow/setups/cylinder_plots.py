@@ -1,5 +1,6 @@
-"""Plots of the cylinder case, like the paper's Figs. 7-9: cp(theta) with RMS error bars,
-Cd(t) and Cl(t), and speed contours |u| / U near the cylinder."""
+"""Plots of the cylinder case, like the paper's Figs. 7-10: cp(theta) with RMS error bars,
+Cd(t) and Cl(t), speed contours |u| / U near the cylinder, and the particles coloured by
+their material coordinate (Fig. 10)."""
 
 from __future__ import annotations
 
@@ -70,6 +71,48 @@ def draw_speed(ax: Axes, arrays: dict[str, np.ndarray], u_inf: float, radius: fl
     return contours
 
 
+MATERIAL_BAND = 0.5  # D: the width of one colour stripe of the material coordinate
+
+
+def material_coordinates(result: RunResult) -> dict[int, float]:
+    """Each particle's Lagrangian label x0 (in D): its x at t = 0 for the initial particles,
+    and for one born at the inlet its x when first seen, carried back to t = 0 at the inlet
+    velocity (x - U t): where it would have started in an infinitely long inflow."""
+    u, unit = reference_state(result.case)["u"], result.case.setup.diameter
+    labels: dict[int, float] = {}
+    for t, snap in result.snapshots:
+        if "id" not in snap:
+            return {}
+        for i, x in zip(snap["id"].tolist(), snap["x"][:, 0].tolist(), strict=True):
+            if i not in labels:
+                labels[i] = (x - u * t) / unit
+    return labels
+
+
+def draw_material(ax: Axes, arrays: dict[str, np.ndarray], labels: dict[int, float],
+                  radius: float,
+                  window: tuple[float, float, float, float] = (-2.0, 10.0, -3.0, 3.0)) -> None:
+    """The fluid particles in stripes of their material coordinate (``MATERIAL_BAND`` wide),
+    which the flow stretches into the wake's vortices."""
+    from matplotlib.patches import Circle
+
+    wall = arrays["kind"] == kind_codes()["wall"]
+    x = arrays["x"][~wall]
+    x0 = np.array([labels.get(i, np.nan) for i in arrays["id"][~wall].tolist()])
+    stripe = np.floor(x0 / MATERIAL_BAND) % 2
+    from matplotlib.colors import ListedColormap
+
+    ax.scatter(x[:, 0], x[:, 1], c=stripe, s=2.5, cmap=ListedColormap(["#1f5fa8", "#f0a020"]),
+               linewidths=0, rasterized=True)
+    ax.add_patch(Circle((0.0, 0.0), radius, color="0.3"))
+    x_lo, x_hi, y_lo, y_hi = window
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(y_lo, y_hi)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / D")
+    ax.set_ylabel("y / D")
+
+
 def plot(result: RunResult, plot_dir: Path) -> list[Path]:
     case, summary = result.case, result.summary
     ref = reference_state(case)
@@ -96,4 +139,12 @@ def plot(result: RunResult, plot_dir: Path) -> list[Path]:
         t_end = result.time * ref["u"] / case.setup.diameter
         fig.suptitle(f"{name}: speed at t U/D = {t_end:.4g}")
         paths.append(plots.save(fig, plot_dir / "speed.png"))
+
+        labels = material_coordinates(result)
+        if labels and "id" in result.final:
+            fig, axes = plots.new_figure(1, 1, width=9, height=5)
+            draw_material(axes[0, 0], result.final, labels, 0.5 * case.setup.diameter)
+            fig.suptitle(f"{name}: particles by their initial x (stripes {MATERIAL_BAND:g} D "
+                         f"wide) at t U/D = {t_end:.4g}")
+            paths.append(plots.save(fig, plot_dir / "material.png"))
     return paths
