@@ -101,3 +101,15 @@ def test_a_short_run_has_the_shedding_keys() -> None:
     assert summary["mass_budget_error"] < 1e-12
     assert summary["strouhal"] is None  # no shedding yet
     assert 0.5 < summary["largest_hole_dx"] < 1.5  # no void: about a lattice half-diagonal
+
+
+def test_the_start_perturbation_is_a_small_bump_in_the_near_wake() -> None:
+    case = case_file("cylinder_re100_graded", *COARSE)
+    state = case.setup_spec.make_initial(case)
+    vy = state.v[:, 1]
+    peak = np.argmax(vy)
+    assert vy[peak] == pytest.approx(0.1, rel=0.05)  # 0.1 U at its centre
+    assert np.hypot(state.x[peak, 0] - 1.5, state.x[peak, 1]) < 0.15
+    assert np.all(vy >= 0) and np.all(vy[np.hypot(state.x[:, 0] - 1.5, state.x[:, 1]) > 2] < 1e-6)
+    plain = case_file("cylinder_re100_graded", *COARSE, "setup.start_perturbation=0.0")
+    assert np.all(plain.setup_spec.make_initial(plain).v[:, 1] == 0.0)

@@ -112,6 +112,12 @@ class CylinderParams(CaseModel):
                     '"shepard" (the Shepard average around each wall particle, Adami et al.) '
                     'or "mirror" (first-order RKPM at its mirror point in the surface)',
         examples=["shepard"])
+    start_perturbation: float = Field(
+        default=0.0, ge=0, le=0.5,
+        description="a transverse velocity bump in the initial state, as a fraction of U "
+                    "(Gaussian, 0.5 D wide, 1.5 D behind the body): it breaks the mirror "
+                    "symmetry so that shedding starts sooner, and is carried away with the "
+                    "start-up transient (0: none)", examples=[0.1])
     average_from: float = Field(default=60.0, ge=0,
                                 description="the time (in D / U) from which the summary "
                                             "averages cp, Cd and the wake", examples=[60.0])
@@ -122,6 +128,10 @@ class CylinderParams(CaseModel):
     steady_tolerance: float = Field(default=0.005, gt=0,
                                     description="the relative change of Cd over steady_span "
                                                 "that counts as steady", examples=[0.005])
+
+
+PERTURBATION_CENTRE = 1.5  # D behind the centre: in the near wake, where shedding begins
+PERTURBATION_WIDTH = 0.5  # D: the Gaussian's e-folding radius
 
 
 # --- the reference state and the geometry ----------------------------------------------------
@@ -305,6 +315,11 @@ def make_initial(case: Case) -> InitialState:
     n = n_fluid + n_wall
     v = np.zeros((n, 2))
     v[:n_fluid, 0] = ref["u"]  # impulsive start; the walls are at rest
+    if params.start_perturbation > 0:
+        D = params.diameter
+        offset = (body.fluid - [PERTURBATION_CENTRE * D, 0.0]) / (PERTURBATION_WIDTH * D)
+        bump = np.exp(-np.sum(offset**2, axis=1))
+        v[:n_fluid, 1] = params.start_perturbation * ref["u"] * bump
     rho = np.full(n, ref["rho"])
     codes = kind_codes()
     kind = np.concatenate([np.full(n_fluid, codes["fluid"], np.uint8),
