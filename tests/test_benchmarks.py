@@ -28,3 +28,16 @@ def test_step_benchmark_runs_and_prints_a_table(tmp_path: Path) -> None:
     assert row["particle_steps_per_second"] > 0
     # 20 x 20 lattice, support 2h = 4 dx: about 46 others within it (49 on the closed disc)
     assert 40 < row["mean_neighbours"] < 52
+
+
+def test_the_peer_comparison_runs_throughflow_on_a_tiny_cylinder(tmp_path: Path) -> None:
+    out = tmp_path / "compare.json"
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "compare.py"), "--nx", "5", "--steps", "2",
+         "--repeat", "1", "--no-pysph", "--json", str(out)],
+        capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    rows = json.loads(out.read_text())["results"]
+    assert {row["config"] for row in rows} == {"1 thread", "2 threads"}
+    assert all(row["n"] > 3000 and row["particle_steps_per_second"] > 0 for row in rows)
+    assert "throughflow" in done.stdout
