@@ -82,7 +82,7 @@ def test_the_inflow_zone_keeps_the_graded_rows_after_many_births() -> None:
 
 
 def test_bad_grading_is_named_with_the_fix() -> None:
-    with pytest.raises(CaseError, match="not coarser than spacing_ratio"):
+    with pytest.raises(CaseError, match="is not coarser than setup.spacing_ratio"):
         case_file("cylinder_re100_graded", "setup.coarse_spacing_ratio=0.05")
     with pytest.raises(CaseError, match="must hold the ring region"):
         case_file("cylinder_re100_graded", "setup.fine_half_width=0.8")

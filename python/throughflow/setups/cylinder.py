@@ -262,19 +262,20 @@ def check(case: Case) -> list[Problem]:
         if params.coarse_spacing_ratio <= params.spacing_ratio:
             problems.append(Problem(
                 "setup.coarse_spacing_ratio",
-                f"the coarse spacing {params.coarse_spacing_ratio:g} D is not coarser than "
-                f"spacing_ratio = {params.spacing_ratio:g} D: raise it, or remove it for a "
-                "uniform lattice"))
+                f"setup.coarse_spacing_ratio = {params.coarse_spacing_ratio:g} is not coarser "
+                f"than setup.spacing_ratio = {params.spacing_ratio:g}: raise it, or remove it "
+                "for a uniform lattice"))
         if not params.fine_half_width < params.coarse_from <= 0.5 * params.width:
             problems.append(Problem(
                 "setup.coarse_from",
-                f"need fine_half_width ({params.fine_half_width:g}) < coarse_from "
-                f"({params.coarse_from:g}) <= width / 2 ({0.5 * params.width:g})"))
+                f"need setup.fine_half_width ({params.fine_half_width:g}) < setup.coarse_from "
+                f"({params.coarse_from:g}) <= setup.width / 2 ({0.5 * params.width:g}): move "
+                "setup.coarse_from between the two"))
         if params.fine_half_width < reach:
             problems.append(Problem(
                 "setup.fine_half_width",
-                f"the fine band |y| <= {params.fine_half_width:g} D must hold the ring region "
-                f"and its blend band ({reach:.3g} D): widen it"))
+                f"the fine band |y| <= setup.fine_half_width = {params.fine_half_width:g} D must "
+                f"hold the ring region and its blend band ({reach:.3g} D): widen it"))
     return problems
 
 

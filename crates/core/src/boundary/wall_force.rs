@@ -25,6 +25,7 @@
 use rayon::prelude::*;
 
 use crate::particles::ParticleKind;
+use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::rates::{pair_terms, RateInputs};
 use crate::vector::Vector;
 
@@ -75,12 +76,14 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
             if !p.kind[a].has_rates() {
                 return force;
             }
+            let correction = inputs.correction.map(|c| c.at(a));
             for &b in inputs.neighbors.neighbors(a) {
                 let b = b as usize;
                 if p.kind[b] != ParticleKind::Wall {
                     continue;
                 }
-                let pair = pair_terms(inputs, a, b);
+                let geometry = PairGeometry::of(p, inputs.factors, inputs.sbox, a, b);
+                let pair = pair_terms(inputs, a, b, &geometry, correction.as_ref());
                 let mass = p.m[a] * p.m[b];
                 let gauged = pair.pressure
                     - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));

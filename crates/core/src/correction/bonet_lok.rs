@@ -17,8 +17,9 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 
 use crate::kernel::CubicSpline;
 use crate::particles::Particles;
+use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
-use crate::vector::{identity, invert, mat_vec, norm, Matrix, Vector};
+use crate::vector::{identity, invert, mat_vec, Matrix, Vector};
 
 /// Pivot tolerance below which M_a counts as singular (too few or collinear neighbours);
 /// such a particle falls back to the Shepard-corrected gradient (L_a = I).
@@ -36,11 +37,103 @@ pub struct BonetLok<const D: usize> {
     pub singular_count: usize,
 }
 
-struct ParticleCorrection<const D: usize> {
+/// The correction of one particle: what its corrected gradients read.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Correction<const D: usize> {
+    pub inverse_shepard: f64,
+    pub grad_shepard: Vector<D>,
+    pub inverse_moment: Matrix<D>,
+}
+
+impl<const D: usize> Correction<D> {
+    /// No correction: S = 1, grad S = 0, L = I (the plain gradient).
+    pub fn none() -> Self {
+        Self {
+            inverse_shepard: 1.0,
+            grad_shepard: [0.0; D],
+            inverse_moment: identity(),
+        }
+    }
+
+    /// The corrected gradient grad^ W~_ab from the raw kernel value `w` and gradient
+    /// `grad_w` of the pair (for b = a pass w = W(0) and grad_w = 0).
+    #[inline(always)]
+    pub fn gradient(&self, w: f64, grad_w: &Vector<D>) -> Vector<D> {
+        let shepard_w = w * self.inverse_shepard;
+        let mut g = [0.0; D];
+        for k in 0..D {
+            g[k] = (grad_w[k] - shepard_w * self.grad_shepard[k]) * self.inverse_shepard;
+        }
+        mat_vec(&self.inverse_moment, &g)
+    }
+}
+
+/// One particle's correction sums, accumulated pair by pair: S, grad S and the raw moments
+/// A = sum V_b grad W_ab (x_b - x_a)^T and B = sum V_b W_ab (x_b - x_a).
+pub struct MomentSums<const D: usize> {
     shepard: f64,
     grad_shepard: Vector<D>,
-    inverse_moment: Matrix<D>,
-    singular: bool,
+    moment_a: Matrix<D>,
+    moment_b: Vector<D>,
+}
+
+/// A finished correction, with S itself and whether M_a was singular.
+pub struct ParticleCorrection<const D: usize> {
+    pub shepard: f64,
+    pub correction: Correction<D>,
+    pub singular: bool,
+}
+
+impl<const D: usize> MomentSums<D> {
+    /// Start from the self term: V_a W(0, h_a).
+    pub fn new(self_term: f64) -> Self {
+        Self {
+            shepard: self_term,
+            grad_shepard: [0.0; D],
+            moment_a: [[0.0; D]; D],
+            moment_b: [0.0; D],
+        }
+    }
+
+    /// Add neighbour b of volume `volume_b` (`pair` is seen from a).
+    #[inline(always)]
+    pub fn add(&mut self, volume_b: f64, pair: &PairGeometry<D>) {
+        let (w, g, dx) = (pair.w, &pair.grad_w, &pair.dx);
+        self.shepard += volume_b * w;
+        for i in 0..D {
+            self.grad_shepard[i] += volume_b * g[i];
+            // x_b - x_a = -dx
+            self.moment_b[i] -= volume_b * w * dx[i];
+            for j in 0..D {
+                self.moment_a[i][j] -= volume_b * g[i] * dx[j];
+            }
+        }
+    }
+
+    /// M_a = A / S - grad S B^T / S^2 and its inverse (identity when singular).
+    pub fn finish(self) -> ParticleCorrection<D> {
+        let s = self.shepard;
+        let mut m = [[0.0; D]; D];
+        for i in 0..D {
+            for j in 0..D {
+                m[i][j] =
+                    self.moment_a[i][j] / s - self.grad_shepard[i] * self.moment_b[j] / (s * s);
+            }
+        }
+        let (inverse_moment, singular) = match invert(&m, SINGULAR_TOLERANCE) {
+            Some(inv) => (inv, false),
+            None => (identity(), true),
+        };
+        ParticleCorrection {
+            shepard: s,
+            correction: Correction {
+                inverse_shepard: 1.0 / s,
+                grad_shepard: self.grad_shepard,
+                inverse_moment,
+            },
+            singular,
+        }
+    }
 }
 
 impl<const D: usize> BonetLok<D> {
@@ -61,17 +154,23 @@ impl<const D: usize> BonetLok<D> {
             .into_par_iter()
             .map(|a| {
                 if needed(a) {
-                    correct_one(particles, factors, neighbors, sbox, a)
-                } else {
-                    ParticleCorrection {
-                        shepard: 1.0,
-                        grad_shepard: [0.0; D],
-                        inverse_moment: identity(),
-                        singular: false,
+                    let mut sums = MomentSums::new(self_term::<D>(factors, a));
+                    for &b in neighbors.neighbors(a) {
+                        let b = b as usize;
+                        let pair = PairGeometry::of(particles, factors, sbox, a, b);
+                        sums.add(factors.volume[b], &pair);
                     }
+                    sums.finish()
+                } else {
+                    ParticleCorrection::none()
                 }
             })
             .collect();
+        self.fill(results);
+    }
+
+    /// Take the corrections of every particle (in order).
+    pub fn fill(&mut self, results: Vec<ParticleCorrection<D>>) {
         self.shepard.clear();
         self.inverse_shepard.clear();
         self.grad_shepard.clear();
@@ -79,73 +178,43 @@ impl<const D: usize> BonetLok<D> {
         self.singular_count = 0;
         for r in results {
             self.shepard.push(r.shepard);
-            self.inverse_shepard.push(1.0 / r.shepard);
-            self.grad_shepard.push(r.grad_shepard);
-            self.inverse_moment.push(r.inverse_moment);
+            self.inverse_shepard.push(r.correction.inverse_shepard);
+            self.grad_shepard.push(r.correction.grad_shepard);
+            self.inverse_moment.push(r.correction.inverse_moment);
             self.singular_count += usize::from(r.singular);
         }
     }
 
-    /// The corrected gradient grad^ W~_ab for particle `a`, from the raw kernel value `w` and
-    /// gradient `grad_w` of the pair (for b = a pass w = W(0) and grad_w = 0).
+    /// Particle a's correction.
+    #[inline]
+    pub fn at(&self, a: usize) -> Correction<D> {
+        Correction {
+            inverse_shepard: self.inverse_shepard[a],
+            grad_shepard: self.grad_shepard[a],
+            inverse_moment: self.inverse_moment[a],
+        }
+    }
+
+    /// The corrected gradient grad^ W~_ab for particle `a` (see `Correction::gradient`).
     #[inline]
     pub fn corrected_gradient(&self, a: usize, w: f64, grad_w: &Vector<D>) -> Vector<D> {
-        let inverse_s = self.inverse_shepard[a];
-        let gs = &self.grad_shepard[a];
-        let shepard_w = w * inverse_s;
-        let mut g = [0.0; D];
-        for k in 0..D {
-            g[k] = (grad_w[k] - shepard_w * gs[k]) * inverse_s;
-        }
-        mat_vec(&self.inverse_moment[a], &g)
+        self.at(a).gradient(w, grad_w)
     }
 }
 
-fn correct_one<const D: usize>(
-    particles: &Particles<D>,
-    factors: &ParticleFactors,
-    neighbors: &NeighborList,
-    sbox: &SearchBox<D>,
-    a: usize,
-) -> ParticleCorrection<D> {
-    let xa = &particles.x[a];
-    let ha = particles.h[a];
-    let mut s = particles.volume(a) * CubicSpline::<D>::value(0.0, ha);
-    let mut gs = [0.0; D];
-    let mut moment_a = [[0.0; D]; D];
-    let mut moment_b = [0.0; D];
-    for &b in neighbors.neighbors(a) {
-        let b = b as usize;
-        let dx = sbox.displacement(xa, &particles.x[b]);
-        let r = norm(&dx);
-        let inverse_h = factors.inverse_pair_h(ha, particles.h[b], a);
-        let vb = factors.volume[b];
-        let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
-        let g = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
-        s += vb * w;
-        for i in 0..D {
-            gs[i] += vb * g[i];
-            // x_b - x_a = -dx
-            moment_b[i] -= vb * w * dx[i];
-            for j in 0..D {
-                moment_a[i][j] -= vb * g[i] * dx[j];
-            }
+impl<const D: usize> ParticleCorrection<D> {
+    /// What a particle without rates gets: S = 1, no correction.
+    pub fn none() -> Self {
+        Self {
+            shepard: 1.0,
+            correction: Correction::none(),
+            singular: false,
         }
     }
-    let mut m = [[0.0; D]; D];
-    for i in 0..D {
-        for j in 0..D {
-            m[i][j] = moment_a[i][j] / s - gs[i] * moment_b[j] / (s * s);
-        }
-    }
-    let (inverse_moment, singular) = match invert(&m, SINGULAR_TOLERANCE) {
-        Some(inv) => (inv, false),
-        None => (identity(), true),
-    };
-    ParticleCorrection {
-        shepard: s,
-        grad_shepard: gs,
-        inverse_moment,
-        singular,
-    }
+}
+
+/// The self term of S_a: V_a W(0, h_a).
+#[inline]
+pub fn self_term<const D: usize>(factors: &ParticleFactors, a: usize) -> f64 {
+    factors.volume[a] * CubicSpline::<D>::value_from_inverse(0.0, factors.inverse_h[a])
 }

@@ -8,6 +8,7 @@ pub mod artificial_viscosity;
 pub mod continuity;
 pub mod density_diffusion;
 pub mod duct;
+pub mod pair_geometry;
 pub mod particle_factors;
 pub mod physical_viscosity;
 pub mod pressure;

@@ -11,15 +11,17 @@
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, SearchBox};
 
+use crate::correction::bonet_lok::{self_term, Correction, MomentSums, ParticleCorrection};
 use crate::correction::BonetLok;
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::physics::continuity::density_rate;
+use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::pressure::pressure_factor;
 use crate::settings::PhysicsSettings;
-use crate::vector::{dot, norm_squared, Vector};
+use crate::vector::{dot, Vector};
 
 /// Everything the rates pass reads.
 pub struct RateInputs<'a, const D: usize> {
@@ -59,22 +61,72 @@ impl<const D: usize> Default for Rate<D> {
     }
 }
 
-/// Rates for every particle (zero for walls).
+/// Rates for every particle (zero for walls), with the Bonet-Lok correction that
+/// `inputs.correction` holds (or none).
 pub fn compute_rates<const D: usize>(inputs: &RateInputs<'_, D>) -> Vec<Rate<D>> {
     let n = inputs.particles.len();
     (0..n)
         .into_par_iter()
-        .map(|a| {
-            if inputs.particles.kind[a].has_rates() {
-                rate_of(inputs, a)
-            } else {
-                Rate::default()
+        .map_init(Vec::new, |pairs, a| {
+            if !inputs.particles.kind[a].has_rates() {
+                return Rate::default();
             }
+            fill_pairs(inputs, a, pairs);
+            let correction = inputs.correction.map(|c| c.at(a));
+            rate_of(inputs, a, correction.as_ref(), pairs)
         })
         .collect()
 }
 
-fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
+/// Rates for every particle with the Bonet-Lok correction computed in the same pass: each
+/// particle's pairs are evaluated once, summed into its correction, then into its rates
+/// (the correction of a reads only a's own pairs). `correction` receives every particle's.
+pub fn compute_corrected_rates<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    correction: &mut BonetLok<D>,
+) -> Vec<Rate<D>> {
+    let n = inputs.particles.len();
+    let (rates, corrections): (Vec<Rate<D>>, Vec<ParticleCorrection<D>>) = (0..n)
+        .into_par_iter()
+        .map_init(Vec::new, |pairs, a| {
+            if !inputs.particles.kind[a].has_rates() {
+                return (Rate::default(), ParticleCorrection::none());
+            }
+            fill_pairs(inputs, a, pairs);
+            let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
+            for (&b, pair) in inputs.neighbors.neighbors(a).iter().zip(pairs.iter()) {
+                sums.add(inputs.factors.volume[b as usize], pair);
+            }
+            let found = sums.finish();
+            (rate_of(inputs, a, Some(&found.correction), pairs), found)
+        })
+        .unzip();
+    correction.fill(corrections);
+    rates
+}
+
+/// The geometry of every pair of particle a, in neighbour order.
+#[inline]
+fn fill_pairs<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    a: usize,
+    pairs: &mut Vec<PairGeometry<D>>,
+) {
+    pairs.clear();
+    pairs.extend(
+        inputs.neighbors.neighbors(a).iter().map(|&b| {
+            PairGeometry::of(inputs.particles, inputs.factors, inputs.sbox, a, b as usize)
+        }),
+    );
+}
+
+/// The rates of particle a from its pairs' geometry (`pairs[k]` for its k-th neighbour).
+fn rate_of<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    a: usize,
+    correction: Option<&Correction<D>>,
+    pairs: &[PairGeometry<D>],
+) -> Rate<D> {
     let p = inputs.particles;
     let settings = inputs.settings;
     let (ua, rho_a, pa, ca, ha) = (&p.v[a], p.rho[a], p.p[a], p.c[a], p.h[a]);
@@ -82,17 +134,18 @@ fn rate_of<const D: usize>(inputs: &RateInputs<'_, D>, a: usize) -> Rate<D> {
 
     // Self term of the corrected gradient: grad^ W~_aa != 0 and the pressure sum needs it
     // for first-order consistency (sum_b V_b grad^ W~_ab = 0 only with b = a included).
-    if let Some(corr) = inputs.correction {
-        let g = corr.corrected_gradient(a, CubicSpline::<D>::value(0.0, ha), &[0.0; D]);
-        let factor = 2.0 * pa / (rho_a * rho_a);
+    if let Some(corr) = correction {
+        let w0 = CubicSpline::<D>::value_from_inverse(0.0, inputs.factors.inverse_h[a]);
+        let g = corr.gradient(w0, &[0.0; D]);
+        let factor = 2.0 * inputs.factors.pressure_over_density_squared[a];
         for k in 0..D {
             rate.dv[k] -= p.m[a] * factor * g[k];
         }
     }
 
-    for &b in inputs.neighbors.neighbors(a) {
+    for (&b, geometry) in inputs.neighbors.neighbors(a).iter().zip(pairs) {
         let b = b as usize;
-        let pair = pair_terms(inputs, a, b);
+        let pair = pair_terms(inputs, a, b, geometry, correction);
         let mb = p.m[b];
         rate.drho += density_rate(rho_a, inputs.factors.volume[b], pair.du_dot_grad)
             + pair.density_diffusion;
@@ -153,26 +206,30 @@ impl<const D: usize> PairTerms<D> {
     }
 }
 
-/// The pair terms of a and b, from the per-particle factors (no division by a
-/// per-particle quantity in the loop).
+/// The pair terms of a and b from their geometry and a's correction (no division by a
+/// per-particle quantity in the loop: those are in the per-particle factors).
 #[inline(always)]
 pub(crate) fn pair_terms<const D: usize>(
     inputs: &RateInputs<'_, D>,
     a: usize,
     b: usize,
+    geometry: &PairGeometry<D>,
+    correction: Option<&Correction<D>>,
 ) -> PairTerms<D> {
     let p = inputs.particles;
     let f = inputs.factors;
     let settings = inputs.settings;
-    let dx = inputs.sbox.displacement(&p.x[a], &p.x[b]);
-    let r2 = norm_squared(&dx);
-    let r = r2.sqrt();
-    let h = 0.5 * (p.h[a] + p.h[b]);
-    let inverse_h = f.inverse_pair_h(p.h[a], p.h[b], a);
-    let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
-    let raw_grad = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
-    let grad = match inputs.correction {
-        Some(corr) => corr.corrected_gradient(a, w, &raw_grad),
+    let PairGeometry {
+        dx,
+        r_squared: r2,
+        r,
+        h,
+        inverse_h,
+        w,
+        grad_w: raw_grad,
+    } = *geometry;
+    let grad = match correction {
+        Some(corr) => corr.gradient(w, &raw_grad),
         None => raw_grad,
     };
     let (rho_a, rho_b) = (p.rho[a], p.rho[b]);

@@ -32,7 +32,7 @@ use crate::integrate::{stable_time_step, TimeStepLimit};
 use crate::kernel::CubicSpline;
 use crate::particles::{permute, ParticleKind, Particles};
 use crate::physics::particle_factors::ParticleFactors;
-use crate::physics::rates::{compute_rates, Rate, RateInputs};
+use crate::physics::rates::{compute_corrected_rates, compute_rates, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme};
 
@@ -441,41 +441,35 @@ impl<const D: usize> Simulation<D> {
             self.update_walls();
         }
         self.factors.update(&self.particles);
-        let correction = match self.settings.kernel_correction {
-            KernelCorrection::None => None,
-            KernelCorrection::BonetLok => {
-                let kinds = &self.particles.kind;
-                self.correction.compute(
-                    &self.particles,
-                    &self.factors,
-                    &self.neighbors,
-                    &self.sbox,
-                    |i| kinds[i].has_rates(),
-                );
-                Some(&self.correction)
-            }
-        };
         let duct = self
             .settings
             .duct
             .as_ref()
             .map(|_| (self.area.as_slice(), self.area_slope.as_slice()));
-        let inputs = RateInputs {
+        let mut inputs = RateInputs {
             particles: &self.particles,
             neighbors: &self.neighbors,
             sbox: &self.sbox,
             settings: &self.settings,
             factors: &self.factors,
-            correction,
+            correction: None,
             duct,
             wall_viscous_velocity: self
                 .has_walls
                 .then_some(self.wall_viscous_velocity.as_slice()),
         };
+        let rates = match self.settings.kernel_correction {
+            KernelCorrection::None => compute_rates(&inputs),
+            KernelCorrection::BonetLok => {
+                let rates = compute_corrected_rates(&inputs, &mut self.correction);
+                inputs.correction = Some(&self.correction);
+                rates
+            }
+        };
         if self.has_walls && last {
             self.wall_force = wall_force(&inputs, self.wall_force_gauge);
         }
-        compute_rates(&inputs)
+        rates
     }
 
     /// Set the state of every zone particle from its zone's condition, reading the interior

@@ -1,0 +1,52 @@
+//! What a pair (a, b) has before any model looks at it: the minimum-image displacement, the
+//! distance, 1/h_ab and the kernel's value and gradient. Computed once per pair and
+//! evaluation, and shared by the Bonet-Lok sums and the rate terms of the same particle
+//! (physics/rates.rs keeps a particle's pairs in a small per-thread buffer between the two).
+
+use throughflow_neighbors::SearchBox;
+
+use crate::kernel::CubicSpline;
+use crate::particles::Particles;
+use crate::physics::particle_factors::ParticleFactors;
+use crate::vector::{norm_squared, Vector};
+
+#[derive(Clone, Copy, Debug)]
+pub struct PairGeometry<const D: usize> {
+    /// x_a - x_b (minimum image).
+    pub dx: Vector<D>,
+    pub r_squared: f64,
+    pub r: f64,
+    /// h_ab = (h_a + h_b) / 2 and its inverse.
+    pub h: f64,
+    pub inverse_h: f64,
+    /// W(r, h_ab) and its (plain) gradient with respect to x_a.
+    pub w: f64,
+    pub grad_w: Vector<D>,
+}
+
+impl<const D: usize> PairGeometry<D> {
+    #[inline(always)]
+    pub fn of(
+        particles: &Particles<D>,
+        factors: &ParticleFactors,
+        sbox: &SearchBox<D>,
+        a: usize,
+        b: usize,
+    ) -> Self {
+        let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
+        let r_squared = norm_squared(&dx);
+        let r = r_squared.sqrt();
+        let (h_a, h_b) = (particles.h[a], particles.h[b]);
+        let inverse_h = factors.inverse_pair_h(h_a, h_b, a);
+        let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
+        Self {
+            dx,
+            r_squared,
+            r,
+            h: 0.5 * (h_a + h_b),
+            inverse_h,
+            w,
+            grad_w: CubicSpline::<D>::gradient_from_derivative(&dx, r, dw),
+        }
+    }
+}
