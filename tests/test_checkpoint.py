@@ -241,3 +241,15 @@ def test_checkpoints_at_a_simulated_interval_keep_the_newest(tmp_path) -> None:
     assert len(kept) == 3 and stop.value.checkpoint == kept[-1]
     core, runner_state = ckpt.read_checkpoint(kept[-1])
     assert core["step_count"] == stop.value.step and runner_state["next_output"] > 0
+
+
+def test_a_key_added_since_the_checkpoint_with_its_default_is_no_difference() -> None:
+    from throughflow.run_control import RestartError, check_same_case, comparable_case
+
+    case = load_case(ROOT / "cases" / "cylinder_re40_nonreflecting.toml")
+    written = comparable_case(case.to_dict())
+    del written["setup"]["start_perturbation"]  # as a checkpoint of an older version holds it
+    check_same_case(case, written, Path("checkpoint.npz"))
+    written["setup"]["mach"] = 0.2
+    with pytest.raises(RestartError, match=r"setup\.mach \(0\.2 in the checkpoint, 0\.1 now\)"):
+        check_same_case(case, written, Path("checkpoint.npz"))

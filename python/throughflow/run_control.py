@@ -120,8 +120,18 @@ def _flatten(tables: Any, prefix: str = "") -> dict[str, Any]:
 
 
 def check_same_case(case: Case, checkpointed: dict[str, Any], checkpoint: Path) -> None:
-    """Raise RestartError naming the keys in which ``case`` differs from the checkpoint's."""
-    now, then = _flatten(comparable_case(case.to_dict())), _flatten(checkpointed)
+    """Raise RestartError naming the keys in which ``case`` differs from the checkpoint's.
+
+    The checkpoint's case is read through the current schema first, so a key that a newer
+    version added (with its default) is not a difference; a case the schema no longer
+    takes is compared as it was written."""
+    from throughflow.case import CaseError, case_from_dict
+
+    try:
+        then_tables = comparable_case(case_from_dict(checkpointed).to_dict())
+    except CaseError:
+        then_tables = checkpointed
+    now, then = _flatten(comparable_case(case.to_dict())), _flatten(then_tables)
     differing = sorted(key for key in now.keys() | then.keys() if now.get(key) != then.get(key))
     if differing:
         shown = ", ".join(f"{key} ({then.get(key)!r} in the checkpoint, {now.get(key)!r} now)"
