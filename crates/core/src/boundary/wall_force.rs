@@ -82,7 +82,7 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
                 if p.kind[b] != ParticleKind::Wall {
                     continue;
                 }
-                let geometry = PairGeometry::of(p, inputs.factors, inputs.sbox, a, b);
+                let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
                 let pair = pair_terms(inputs, a, b, &geometry, correction.as_ref());
                 let mass = p.m[a] * p.m[b];
                 let gauged = pair.pressure

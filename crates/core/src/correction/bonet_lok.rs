@@ -142,7 +142,7 @@ impl<const D: usize> BonetLok<D> {
     pub fn compute<F>(
         &mut self,
         particles: &Particles<D>,
-        factors: &ParticleFactors,
+        factors: &ParticleFactors<D>,
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
         needed: F,
@@ -157,8 +157,8 @@ impl<const D: usize> BonetLok<D> {
                     let mut sums = MomentSums::new(self_term::<D>(factors, a));
                     for &b in neighbors.neighbors(a) {
                         let b = b as usize;
-                        let pair = PairGeometry::of(particles, factors, sbox, a, b);
-                        sums.add(factors.volume[b], &pair);
+                        let pair = PairGeometry::of(factors, sbox, a, b);
+                        sums.add(factors[b].volume, &pair);
                     }
                     sums.finish()
                 } else {
@@ -215,6 +215,6 @@ impl<const D: usize> ParticleCorrection<D> {
 
 /// The self term of S_a: V_a W(0, h_a).
 #[inline]
-pub fn self_term<const D: usize>(factors: &ParticleFactors, a: usize) -> f64 {
-    factors.volume[a] * CubicSpline::<D>::value_from_inverse(0.0, factors.inverse_h[a])
+pub fn self_term<const D: usize>(factors: &ParticleFactors<D>, a: usize) -> f64 {
+    factors[a].volume * CubicSpline::<D>::value_from_inverse(0.0, factors[a].inverse_h)
 }

@@ -6,8 +6,7 @@
 use throughflow_neighbors::SearchBox;
 
 use crate::kernel::CubicSpline;
-use crate::particles::Particles;
-use crate::physics::particle_factors::ParticleFactors;
+use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::vector::{norm_squared, Vector};
 
 #[derive(Clone, Copy, Debug)]
@@ -26,24 +25,18 @@ pub struct PairGeometry<const D: usize> {
 
 impl<const D: usize> PairGeometry<D> {
     #[inline(always)]
-    pub fn of(
-        particles: &Particles<D>,
-        factors: &ParticleFactors,
-        sbox: &SearchBox<D>,
-        a: usize,
-        b: usize,
-    ) -> Self {
-        let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
+    pub fn of(factors: &ParticleFactors<D>, sbox: &SearchBox<D>, a: usize, b: usize) -> Self {
+        let (fa, fb) = (&factors[a], &factors[b]);
+        let dx = sbox.displacement(&fa.x, &fb.x);
         let r_squared = norm_squared(&dx);
         let r = r_squared.sqrt();
-        let (h_a, h_b) = (particles.h[a], particles.h[b]);
-        let inverse_h = factors.inverse_pair_h(h_a, h_b, a);
+        let inverse_h = inverse_pair_h(fa, fb);
         let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
         Self {
             dx,
             r_squared,
             r,
-            h: 0.5 * (h_a + h_b),
+            h: 0.5 * (fa.h + fb.h),
             inverse_h,
             w,
             grad_w: CubicSpline::<D>::gradient_from_derivative(&dx, r, dw),

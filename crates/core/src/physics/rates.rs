@@ -14,7 +14,7 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 use crate::correction::bonet_lok::{self_term, Correction, MomentSums, ParticleCorrection};
 use crate::correction::BonetLok;
 use crate::kernel::CubicSpline;
-use crate::particles::{ParticleKind, Particles};
+use crate::particles::Particles;
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::physics::continuity::density_rate;
 use crate::physics::pair_geometry::PairGeometry;
@@ -30,7 +30,7 @@ pub struct RateInputs<'a, const D: usize> {
     pub sbox: &'a SearchBox<D>,
     pub settings: &'a PhysicsSettings,
     /// 1/rho, p/rho^2, V, V^(1/D) and 1/h of every particle, for the current state.
-    pub factors: &'a ParticleFactors,
+    pub factors: &'a ParticleFactors<D>,
     /// Present when the Bonet-Lok correction is on.
     pub correction: Option<&'a BonetLok<D>>,
     /// (A, dA/dx) per particle for a quasi-1D duct: `rho` is then sigma = rho A, `p` is p A.
@@ -95,7 +95,7 @@ pub fn compute_corrected_rates<const D: usize>(
             fill_pairs(inputs, a, pairs);
             let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
             for (&b, pair) in inputs.neighbors.neighbors(a).iter().zip(pairs.iter()) {
-                sums.add(inputs.factors.volume[b as usize], pair);
+                sums.add(inputs.factors[b as usize].volume, pair);
             }
             let found = sums.finish();
             (rate_of(inputs, a, Some(&found.correction), pairs), found)
@@ -114,9 +114,11 @@ fn fill_pairs<const D: usize>(
 ) {
     pairs.clear();
     pairs.extend(
-        inputs.neighbors.neighbors(a).iter().map(|&b| {
-            PairGeometry::of(inputs.particles, inputs.factors, inputs.sbox, a, b as usize)
-        }),
+        inputs
+            .neighbors
+            .neighbors(a)
+            .iter()
+            .map(|&b| PairGeometry::of(inputs.factors, inputs.sbox, a, b as usize)),
     );
 }
 
@@ -135,9 +137,9 @@ fn rate_of<const D: usize>(
     // Self term of the corrected gradient: grad^ W~_aa != 0 and the pressure sum needs it
     // for first-order consistency (sum_b V_b grad^ W~_ab = 0 only with b = a included).
     if let Some(corr) = correction {
-        let w0 = CubicSpline::<D>::value_from_inverse(0.0, inputs.factors.inverse_h[a]);
+        let w0 = CubicSpline::<D>::value_from_inverse(0.0, inputs.factors[a].inverse_h);
         let g = corr.gradient(w0, &[0.0; D]);
-        let factor = 2.0 * inputs.factors.pressure_over_density_squared[a];
+        let factor = 2.0 * inputs.factors[a].pressure_half;
         for k in 0..D {
             rate.dv[k] -= p.m[a] * factor * g[k];
         }
@@ -146,8 +148,8 @@ fn rate_of<const D: usize>(
     for (&b, geometry) in inputs.neighbors.neighbors(a).iter().zip(pairs) {
         let b = b as usize;
         let pair = pair_terms(inputs, a, b, geometry, correction);
-        let mb = p.m[b];
-        rate.drho += density_rate(rho_a, inputs.factors.volume[b], pair.du_dot_grad)
+        let mb = inputs.factors[b].m;
+        rate.drho += density_rate(rho_a, inputs.factors[b].volume, pair.du_dot_grad)
             + pair.density_diffusion;
         let factor = pair.total();
         for k in 0..D {
@@ -216,8 +218,7 @@ pub(crate) fn pair_terms<const D: usize>(
     geometry: &PairGeometry<D>,
     correction: Option<&Correction<D>>,
 ) -> PairTerms<D> {
-    let p = inputs.particles;
-    let f = inputs.factors;
+    let (fa, fb) = (&inputs.factors[a], &inputs.factors[b]);
     let settings = inputs.settings;
     let PairGeometry {
         dx,
@@ -232,18 +233,18 @@ pub(crate) fn pair_terms<const D: usize>(
         Some(corr) => corr.gradient(w, &raw_grad),
         None => raw_grad,
     };
-    let (rho_a, rho_b) = (p.rho[a], p.rho[b]);
-    let mut du = p.v[a];
+    let (rho_a, rho_b) = (fa.rho, fb.rho);
+    let mut du = fa.v;
     for k in 0..D {
-        du[k] -= p.v[b][k];
+        du[k] -= fb.v[k];
     }
     let du_dot_grad = dot(&du, &grad);
     // The viscous terms see a wall particle's mirrored velocity (no slip).
     let mirrored = inputs
         .wall_viscous_velocity
-        .filter(|_| p.kind[b] == ParticleKind::Wall)
+        .filter(|_| fb.is_wall)
         .map(|velocity| {
-            let mut du = p.v[a];
+            let mut du = fa.v;
             for k in 0..D {
                 du[k] -= velocity[b][k];
             }
@@ -252,20 +253,17 @@ pub(crate) fn pair_terms<const D: usize>(
     let du_viscous = mirrored.unwrap_or(du);
     let du_dot_dx = dot(&du_viscous, &dx);
     let inverse_softened = 1.0 / (r2 + ETA_SQUARED_OVER_H_SQUARED * h * h);
-    let mut pressure = pressure_factor(
-        f.pressure_over_density_squared[a],
-        f.pressure_over_density_squared[b],
-    );
+    let mut pressure = pressure_factor(fa.pressure_half, fb.pressure_half);
     if let Some(rep) = settings.repulsion {
-        let spacing = 0.5 * (f.spacing[a] + f.spacing[b]);
+        let spacing = 0.5 * (fa.spacing + fb.spacing);
         pressure *= 1.0 + rep.relative_strength_from::<D>(w, inverse_h, spacing);
     }
     let artificial = settings.artificial_viscosity.map_or(0.0, |av| {
-        let strength = 0.5 * (p.alpha[a] + p.alpha[b]) / av.alpha;
+        let strength = 0.5 * (fa.alpha + fb.alpha) / av.alpha;
         strength
             * av.pi_from(
                 h,
-                0.5 * (p.c[a] + p.c[b]),
+                0.5 * (fa.c + fb.c),
                 0.5 * (rho_a + rho_b),
                 du_dot_dx,
                 inverse_softened,
@@ -274,7 +272,7 @@ pub(crate) fn pair_terms<const D: usize>(
     let viscous = settings.physical_viscosity.map_or(0.0, |visc| {
         visc.pi_from(
             D,
-            f.inverse_density[a] + f.inverse_density[b],
+            fa.inverse_density + fb.inverse_density,
             rho_a + rho_b,
             du_dot_dx,
             inverse_softened,
@@ -283,9 +281,9 @@ pub(crate) fn pair_terms<const D: usize>(
     let density_diffusion = match settings.density_diffusion {
         Some(diffusion) => diffusion.rate(
             h,
-            0.5 * (p.c[a] + p.c[b]),
+            0.5 * (fa.c + fb.c),
             rho_a - rho_b,
-            f.volume[b],
+            fb.volume,
             dot(&dx, &raw_grad),
             inverse_softened,
         ),
@@ -294,7 +292,7 @@ pub(crate) fn pair_terms<const D: usize>(
     let wall_viscous_correction =
         mirrored.map(|du| (artificial + viscous) * (dot(&du, &grad) - du_dot_grad));
     let wall_contact = match settings.wall_contact {
-        Some(contact) if p.kind[b] == ParticleKind::Wall => contact.coefficient(r, f.spacing[b]),
+        Some(contact) if fb.is_wall => contact.coefficient(r, fb.spacing),
         _ => 0.0,
     };
     PairTerms {

@@ -54,7 +54,7 @@ pub struct Simulation<const D: usize> {
     neighbors: NeighborList,
     correction: BonetLok<D>,
     /// Per-particle factors of the pair terms, refilled at every evaluation.
-    factors: ParticleFactors,
+    factors: ParticleFactors<D>,
     radii: Vec<f64>,
     previous_rates: Vec<Rate<D>>,
     /// Cross-section A and dA/dx at each particle (quasi-1D duct only; empty otherwise).
