@@ -169,6 +169,25 @@ impl<const D: usize> BonetLok<D> {
         self.fill(results);
     }
 
+    /// Size the arrays for n particles and hand them out to be written in place: (S, 1/S,
+    /// grad S, L), so a pass that computes the corrections needs no list of them beside.
+    #[allow(clippy::type_complexity)]
+    pub fn columns_mut(
+        &mut self,
+        n: usize,
+    ) -> (&mut [f64], &mut [f64], &mut [Vector<D>], &mut [Matrix<D>]) {
+        self.shepard.resize(n, 1.0);
+        self.inverse_shepard.resize(n, 1.0);
+        self.grad_shepard.resize(n, [0.0; D]);
+        self.inverse_moment.resize(n, identity());
+        (
+            &mut self.shepard,
+            &mut self.inverse_shepard,
+            &mut self.grad_shepard,
+            &mut self.inverse_moment,
+        )
+    }
+
     /// Take the corrections of every particle (in order).
     pub fn fill(&mut self, results: Vec<ParticleCorrection<D>>) {
         self.shepard.clear();

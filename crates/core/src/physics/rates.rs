@@ -86,22 +86,40 @@ pub fn compute_corrected_rates<const D: usize>(
     correction: &mut BonetLok<D>,
 ) -> Vec<Rate<D>> {
     let n = inputs.particles.len();
-    let (rates, corrections): (Vec<Rate<D>>, Vec<ParticleCorrection<D>>) = (0..n)
-        .into_par_iter()
-        .map_init(Vec::new, |pairs, a| {
-            if !inputs.particles.kind[a].has_rates() {
-                return (Rate::default(), ParticleCorrection::none());
-            }
-            fill_pairs(inputs, a, pairs);
-            let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
-            for (&b, pair) in inputs.neighbors.neighbors(a).iter().zip(pairs.iter()) {
-                sums.add(inputs.factors[b as usize].volume, pair);
-            }
-            let found = sums.finish();
-            (rate_of(inputs, a, Some(&found.correction), pairs), found)
-        })
-        .unzip();
-    correction.fill(corrections);
+    let mut rates = vec![Rate::default(); n];
+    let (shepard, inverse_shepard, grad_shepard, inverse_moment) = correction.columns_mut(n);
+    // (an integer sum: the same for any split of the work)
+    let singular: usize = rates
+        .par_iter_mut()
+        .zip(shepard.par_iter_mut())
+        .zip(inverse_shepard.par_iter_mut())
+        .zip(grad_shepard.par_iter_mut())
+        .zip(inverse_moment.par_iter_mut())
+        .enumerate()
+        .map_init(
+            Vec::new,
+            |pairs, (a, ((((rate, s), inverse_s), grad_s), l))| {
+                let found = if inputs.particles.kind[a].has_rates() {
+                    fill_pairs(inputs, a, pairs);
+                    let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
+                    for (&b, pair) in inputs.neighbors.neighbors(a).iter().zip(pairs.iter()) {
+                        sums.add(inputs.factors[b as usize].volume, pair);
+                    }
+                    let found = sums.finish();
+                    *rate = rate_of(inputs, a, Some(&found.correction), pairs);
+                    found
+                } else {
+                    ParticleCorrection::none()
+                };
+                *s = found.shepard;
+                *inverse_s = found.correction.inverse_shepard;
+                *grad_s = found.correction.grad_shepard;
+                *l = found.correction.inverse_moment;
+                usize::from(found.singular)
+            },
+        )
+        .sum();
+    correction.singular_count = singular;
     rates
 }
 

@@ -303,8 +303,11 @@ impl<const D: usize> Simulation<D> {
         self.move_inflow_zones(dt);
         self.update_state()?;
         let two = self.settings.time_step.scheme == StepScheme::TwoEvaluations;
-        let rates = self.evaluate_rates(!two)?;
-        correct(&mut self.particles, dt, &previous, &rates);
+        {
+            // (dropped before the second evaluation allocates its own: memory per particle)
+            let rates = self.evaluate_rates(!two)?;
+            correct(&mut self.particles, dt, &previous, &rates);
+        }
         self.previous_rates = previous;
         self.update_equation_of_state();
         if two {
