@@ -10,16 +10,16 @@
 
 mod checkpoint;
 mod checks;
+mod conditions;
+mod reorder;
 
 pub use checkpoint::SimulationState;
 
 use std::collections::HashMap;
 
-use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
-use crate::boundary::conditions::{Condition, ConditionContext, ZoneParticleState};
-use crate::boundary::extrapolate::{interior_state, Interior, Scratch, Support};
+use crate::boundary::conditions::Condition;
 use crate::boundary::lifecycle::{self, Membership};
 use crate::boundary::wall::{wall_kernel_sums, wall_states};
 use crate::boundary::wall_force::{wall_force, WallForce};
@@ -30,7 +30,7 @@ use crate::error::SimError;
 use crate::integrate::leapfrog::{correct, drift_and_predict};
 use crate::integrate::{stable_time_step, TimeStepLimit};
 use crate::kernel::CubicSpline;
-use crate::particles::{permute, ParticleKind, Particles};
+use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::rates::{compute_corrected_rates, compute_rates, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
@@ -38,13 +38,6 @@ use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepSc
 
 /// How many bad particles an error report lists.
 const MAX_REPORTED_PARTICLES: usize = 10;
-
-/// Steps between re-sorts of the particle store into the search's cell order. Births append
-/// and removals swap the last particle into the hole, so a long run scatters neighbours
-/// over memory (a shuffled store made a step 2.1x slower at 1e5 particles and 7x at 1e6,
-/// benchmarks/README.md); particles move less than a cell in 20 steps at CFL 0.25, and a
-/// re-sort costs about one cell sort and one copy of the store.
-const REORDER_INTERVAL_STEPS: u64 = 20;
 
 pub struct Simulation<const D: usize> {
     particles: Particles<D>,
@@ -295,7 +288,7 @@ impl<const D: usize> Simulation<D> {
 
     /// One step of length `dt`.
     pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
-        if self.step_count.is_multiple_of(REORDER_INTERVAL_STEPS) {
+        if self.step_count.is_multiple_of(reorder::INTERVAL_STEPS) {
             self.reorder_by_cell();
         }
         let mut previous = std::mem::take(&mut self.previous_rates);
@@ -350,31 +343,7 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    /// Sort the store into the neighbour search's cell order, with everything indexed like it
-    /// (zone membership, the walls' viscous velocities; the rates travel in the store). Ids, and so every id-keyed table, are unaffected;
-    /// the result depends only on the state, so runs stay deterministic and a restored run
-    /// re-sorts at the same steps. On bad positions nothing moves: the search that follows
-    /// reports them.
-    fn reorder_by_cell(&mut self) {
-        self.fill_radii();
-        let Ok(order) = self
-            .search
-            .cell_order(&self.sbox, &self.particles.x, &self.radii)
-        else {
-            return;
-        };
-        if order.iter().enumerate().all(|(t, &i)| i as usize == t) {
-            return;
-        }
-        let order = order.to_vec();
-        self.particles.permute(&order);
-        permute(&mut self.membership, &order);
-        if self.wall_viscous_velocity.len() == order.len() {
-            permute(&mut self.wall_viscous_velocity, &order);
-        }
-    }
-
-    fn fill_radii(&mut self) {
+    pub(super) fn fill_radii(&mut self) {
         self.radii.clear();
         self.radii.extend(
             self.particles
@@ -473,92 +442,6 @@ impl<const D: usize> Simulation<D> {
             self.wall_force = wall_force(&inputs, self.wall_force_gauge);
         }
         rates
-    }
-
-    /// Set the state of every zone particle from its zone's condition, reading the interior
-    /// through RKPM extrapolation. A read-only parallel pass computes the new states, a
-    /// serial pass writes them.
-    fn apply_conditions(&mut self) {
-        let (particles, zones, membership) = (&self.particles, &self.zones, &self.membership);
-        let (neighbors, search, sbox) = (&self.neighbors, &self.search, &self.sbox);
-        let gas = self.settings.gas;
-        let time = self.time;
-        let area = self.settings.duct.as_ref().map(|_| self.area.as_slice());
-        let interior = Interior {
-            particles,
-            neighbors,
-            search,
-            sbox,
-            area,
-        };
-        // Conditions work in physical variables; with a duct the store holds sigma = rho A.
-        let area_of = |i: usize| area.map_or(1.0, |a| a[i]);
-        let updates: Vec<Option<(ZoneParticleState<D>, Support)>> = (0..particles.len())
-            .into_par_iter()
-            .map_init(Scratch::<D>::default, |scratch, i| {
-                let z = membership[i]? as usize;
-                let zone = &zones[z];
-                let own = ZoneParticleState {
-                    rho: particles.rho[i] / area_of(i),
-                    v: particles.v[i],
-                    e: particles.e[i],
-                };
-                let (interior, support) = if zone.condition.needs_interior() {
-                    interior_state(&interior, zone, i, scratch)
-                } else {
-                    (None, Support::AtParticle)
-                };
-                let ctx = ConditionContext {
-                    gas: &gas,
-                    time,
-                    flow_direction: zone.flow_direction(),
-                };
-                Some((zone.condition.apply(&ctx, own, interior.as_ref()), support))
-            })
-            .collect();
-        for b in self.budgets.iter_mut() {
-            b.face_fallbacks = 0;
-            b.unsupported = 0;
-        }
-        let mut velocity_sum = vec![[0.0; D]; self.zones.len()];
-        let mut count = vec![0usize; self.zones.len()];
-        for (i, update) in updates.into_iter().enumerate() {
-            let Some((state, support)) = update else {
-                continue;
-            };
-            let z = self.membership[i].expect("zone particle") as usize;
-            if self.particles.kind[i] == ParticleKind::Inflow {
-                count[z] += 1;
-                for k in 0..D {
-                    velocity_sum[z][k] += state.v[k];
-                }
-            }
-            match support {
-                Support::AtFace => self.budgets[z].face_fallbacks += 1,
-                Support::None => self.budgets[z].unsupported += 1,
-                Support::AtParticle => {}
-            }
-            let a = if self.area.is_empty() {
-                1.0
-            } else {
-                self.area[i]
-            };
-            let p = &mut self.particles;
-            p.rho[i] = state.rho * a;
-            if p.kind[i] == ParticleKind::Inflow && p.lattice_volume[i] > 0.0 {
-                // The zone lattice is rigid, so the mass follows the set density.
-                p.m[i] = p.rho[i] * p.lattice_volume[i];
-            }
-            p.v[i] = state.v;
-            p.e[i] = state.e;
-            p.p[i] = gas.pressure(p.rho[i], state.e);
-            p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
-        }
-        for z in 0..self.zones.len() {
-            if count[z] > 0 {
-                self.zone_velocity[z] = velocity_sum[z].map(|v| v / count[z] as f64);
-            }
-        }
     }
 
     /// Inflow particles move with their zone's velocity (paper: with the prescribed velocity).
