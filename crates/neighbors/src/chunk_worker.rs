@@ -1,8 +1,13 @@
 //! Neighbour collection for one fixed-size chunk of cell-ordered points.
 //!
-//! For each cell, the candidates of its 3^D block are gathered once, sorted by original index,
+//! For each cell, the candidates of its block are gathered once, sorted by original index,
 //! into a contiguous array shared by every point of the cell (hot in cache). The per-point
 //! loop is then a branch-free filter whose output is already in ascending order.
+//!
+//! The block is the 3^D cells around the cell when the cells are as wide as the pair reach
+//! (equal radii). With mixed radii the cells are narrower (see `Grid::build`): the block
+//! then reaches as far as the cell's largest radius and the build's largest could pair, and
+//! takes only the cells near enough for their own largest radius.
 
 use crate::grid::Grid;
 use crate::search_box::minimum_image;
@@ -46,6 +51,9 @@ pub(crate) struct CellView<'a, const D: usize> {
     pub order: &'a [u32],
     pub points: &'a [[f64; D]],
     pub radii: &'a [f64],
+    /// Cell id -> largest radius of its points.
+    pub cell_max_radius: &'a [f64],
+    pub max_radius: f64,
     /// Some(r) when every radius equals r: the pair reach is then one constant.
     pub uniform_radius: Option<f64>,
 }
@@ -72,8 +80,8 @@ impl<const D: usize> CellView<'_, D> {
             let cell = self.cell_of[self.order[s] as usize] as usize;
             let cell_end = (self.cell_start[cell + 1] as usize).min(end);
             let coords = self.grid.coords_of(cell);
-            self.gather_candidates(&coords, candidates);
-            let needs_image = self.grid.block_needs_image(&coords);
+            let reach = self.gather_candidates(cell, &coords, candidates);
+            let needs_image = self.grid.block_needs_image(&coords, &reach);
             let m = candidates.ids.len();
             for s in s..cell_end {
                 if indices.len() < *used + m {
@@ -94,19 +102,37 @@ impl<const D: usize> CellView<'_, D> {
         }
     }
 
-    /// Candidates of the 3^D block around cell `coords`, in ascending original index.
-    fn gather_candidates(&self, coords: &[usize; D], c: &mut Candidates<D>) {
+    /// Candidates of the block around `cell` (at `coords`), in ascending original index;
+    /// returns the block's reach in cells per axis.
+    fn gather_candidates(
+        &self,
+        cell: usize,
+        coords: &[usize; D],
+        c: &mut Candidates<D>,
+    ) -> [usize; D] {
         c.keys.clear();
-        let spans = self.grid.spans_around_cell(coords);
-        self.grid
-            .for_each_cell_run(&spans, &mut |first_cell, last_cell| {
-                let (start, stop) = (
-                    self.cell_start[first_cell] as usize,
-                    self.cell_start[last_cell + 1] as usize,
-                );
-                c.keys
-                    .extend((start..stop).map(|t| (u64::from(self.order[t]) << 32) | t as u64));
-            });
+        let own_radius = self.cell_max_radius[cell];
+        let reach = self.grid.block_reach(0.5 * (own_radius + self.max_radius));
+        let spans = self.grid.spans_around_cell(coords, &reach);
+        let mut take = |first_cell: usize, last_cell: usize| {
+            let (start, stop) = (
+                self.cell_start[first_cell] as usize,
+                self.cell_start[last_cell + 1] as usize,
+            );
+            c.keys
+                .extend((start..stop).map(|t| (u64::from(self.order[t]) << 32) | t as u64));
+        };
+        if reach.iter().all(|&k| k == 1) {
+            self.grid.for_each_cell_run(&spans, &mut take);
+        } else {
+            self.grid
+                .for_each_cell_with_gap(&spans, coords, &mut |other, gap_squared| {
+                    let distance = 0.5 * (own_radius + self.cell_max_radius[other]);
+                    if Grid::<D>::within_reach(gap_squared, distance) {
+                        take(other, other);
+                    }
+                });
+        }
         // Amortised over all points of the cell; cheaper than sorting each point's hits.
         c.keys.sort_unstable();
         c.points.clear();
@@ -118,6 +144,7 @@ impl<const D: usize> CellView<'_, D> {
             c.radii.push(self.radii[t]);
             c.ids.push((key >> 32) as u32);
         }
+        reach
     }
 
     /// Writes the neighbours of sorted position `s` to the front of `out` (len = candidates),

@@ -12,6 +12,18 @@ const CELL_MARGIN: f64 = 1e-6;
 /// Upper bound on cells regardless of the point count; keeps the rounding argument above valid.
 const MAX_CELLS: usize = 1 << 30;
 
+/// Radii at least this far apart count as mixed: the cells are then sized by the smallest
+/// radius, so that the small-radius points scan blocks of small cells. Below it the cells
+/// are sized by the largest radius and every point scans the 3^D block around its cell
+/// (small cells would make nearly equal radii scan 5^D blocks).
+const MIXED_RADII_RATIO: f64 = 2.0;
+
+/// With mixed radii the cells are never narrower than the largest radius over this: a point
+/// reaches at most about this many cells along an axis, so one stray tiny radius cannot blow
+/// up the blocks. A graded distribution with radii 3x apart then scans about 1/3 of the
+/// candidates in its fine region that cells sized by the largest radius would give it.
+const MAX_BLOCK_REACH: f64 = 4.0;
+
 /// At most one or two inclusive intervals of cell indices along one axis (two when a
 /// periodic range wraps around the end).
 #[derive(Clone, Copy, Debug)]
@@ -67,11 +79,19 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    /// Grid for validated, non-empty input: cells at least `max_radius` wide (plus margin), and
-    /// at most about two cells per point, enlarging cells for sparse clouds of huge extent.
+    /// Grid for validated, non-empty input: cells at least the largest radius wide (with
+    /// mixed radii the smallest, and at least the largest over `MAX_BLOCK_REACH`; plus
+    /// margin), and at most about two cells per point, enlarging cells for sparse clouds of
+    /// huge extent. Without mixed radii a point's neighbours all lie in the 3^D block around
+    /// its cell.
     pub fn build(sbox: &SearchBox<D>, stats: &InputStats<D>, n_points: usize) -> Self {
         let cap = (2 * n_points + 64).min(MAX_CELLS) as f64;
-        let min_cell = stats.max_radius * (1.0 + CELL_MARGIN);
+        let sized_by = if stats.max_radius < MIXED_RADII_RATIO * stats.min_radius {
+            stats.max_radius
+        } else {
+            stats.min_radius.max(stats.max_radius / MAX_BLOCK_REACH)
+        };
+        let min_cell = sized_by * (1.0 + CELL_MARGIN);
         let mut scale = 1.0;
         let mut dims_f = [1.0; D];
         loop {
@@ -179,23 +199,94 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    /// True when the 3^D block around `center` may hold pairs whose displacement needs the
-    /// minimum image: it wraps across a periodic boundary, or the periodic axis has under 5
-    /// cells. Otherwise any two points in the block are < 2 cells + rounding apart on every
-    /// periodic axis, below the L/2 (>= 2.5 cells) at which the minimum image changes anything.
-    pub fn block_needs_image(&self, center: &[usize; D]) -> bool {
-        (0..D).any(|axis| {
-            let n = self.dims[axis];
-            self.periodic[axis] && (n < 5 || center[axis] == 0 || center[axis] == n - 1)
+    /// Width of the cells along `axis`.
+    pub fn cell_width(&self, axis: usize) -> f64 {
+        1.0 / self.inv_cell[axis]
+    }
+
+    /// Cells per axis that a block must reach from its centre cell so that it holds every
+    /// point within `distance` of any point of that cell (at least 1). Half the margin the
+    /// cells were built with covers rounding in the cell coordinates, so cells sized for a
+    /// radius r give 1 for r itself.
+    pub fn block_reach(&self, distance: f64) -> [usize; D] {
+        std::array::from_fn(|axis| {
+            let cells = (distance * self.inv_cell[axis] * (1.0 + 0.5 * CELL_MARGIN)).ceil();
+            cells.clamp(1.0, self.dims[axis] as f64) as usize
         })
     }
 
-    /// Spans of the 3^D block of cells around cell `center`.
-    pub fn spans_around_cell(&self, center: &[usize; D]) -> [AxisSpans; D] {
-        std::array::from_fn(|axis| {
-            let c = center[axis] as f64;
-            self.axis_spans(axis, c - 1.0, c + 1.0)
+    /// Whether a cell `gap_squared` (from `for_each_cell_with_gap`) from the centre cell may
+    /// hold a point within `distance` of one of the centre's (with the rounding margin).
+    #[inline]
+    pub fn within_reach(gap_squared: f64, distance: f64) -> bool {
+        let reach = distance * (1.0 + 0.5 * CELL_MARGIN);
+        gap_squared < reach * reach
+    }
+
+    /// True when the block of `reach` cells around `center` may hold pairs whose
+    /// displacement needs the minimum image: it wraps across a periodic boundary, or the
+    /// periodic axis has under 2 reach + 3 cells. Otherwise a point of the centre cell and
+    /// any point of the block are < reach + 1 cells + rounding apart on every periodic axis,
+    /// below the L/2 (>= reach + 1.5 cells) at which the minimum image changes anything.
+    pub fn block_needs_image(&self, center: &[usize; D], reach: &[usize; D]) -> bool {
+        (0..D).any(|axis| {
+            let (n, c, k) = (self.dims[axis], center[axis], reach[axis]);
+            self.periodic[axis] && (n < 2 * k + 3 || c < k || c + k > n - 1)
         })
+    }
+
+    /// Spans of the block of cells `center - reach ..= center + reach` on each axis.
+    pub fn spans_around_cell(&self, center: &[usize; D], reach: &[usize; D]) -> [AxisSpans; D] {
+        std::array::from_fn(|axis| {
+            let (c, k) = (center[axis] as f64, reach[axis] as f64);
+            self.axis_spans(axis, c - k, c + k)
+        })
+    }
+
+    /// Calls `f(cell, gap_squared)` for each cell in the product of `spans` (ascending id),
+    /// with gap_squared a lower bound on the squared distance between any point of `center`
+    /// and any point of that cell (cells apart by d along an axis are (|d| - 1) widths
+    /// apart there; the nearer periodic image counts).
+    pub fn for_each_cell_with_gap<F: FnMut(usize, f64)>(
+        &self,
+        spans: &[AxisSpans; D],
+        center: &[usize; D],
+        f: &mut F,
+    ) {
+        if D == 0 {
+            f(0, 0.0);
+            return;
+        }
+        self.visit_axis_with_gap(spans, center, D - 1, 0, 0.0, f);
+    }
+
+    fn visit_axis_with_gap<F: FnMut(usize, f64)>(
+        &self,
+        spans: &[AxisSpans; D],
+        center: &[usize; D],
+        axis: usize,
+        base: usize,
+        gap_squared: f64,
+        f: &mut F,
+    ) {
+        for &(a, b) in spans[axis].as_slice() {
+            for c in a..=b {
+                let apart = c.abs_diff(center[axis]);
+                let apart = if self.periodic[axis] {
+                    apart.min(self.dims[axis] - apart)
+                } else {
+                    apart
+                };
+                let gap = apart.saturating_sub(1) as f64 * self.cell_width(axis);
+                let gap_squared = gap_squared + gap * gap;
+                let id = base + c * self.strides[axis];
+                if axis == 0 {
+                    f(id, gap_squared);
+                } else {
+                    self.visit_axis_with_gap(spans, center, axis - 1, id, gap_squared, f);
+                }
+            }
+        }
     }
 
     /// Spans of every cell that may hold a point within `radius` of `x` (any point, any radius).
@@ -280,7 +371,7 @@ mod tests {
         assert_eq!(&g.dims[..2], &[1, 1]);
         assert!(g.num_cells() <= 2 * 40 + 64);
         let mut runs = Vec::new();
-        g.for_each_cell_run(&g.spans_around_cell(&[0, 0, 3]), &mut |a, b| {
+        g.for_each_cell_run(&g.spans_around_cell(&[0, 0, 3], &[1; 3]), &mut |a, b| {
             runs.push((a, b))
         });
         assert_eq!(runs, vec![(2, 2), (3, 3), (4, 4)], "each cell once");
@@ -292,7 +383,9 @@ mod tests {
         let g = Grid::build(&sbox, &stats([0.0], [0.9], 0.45), 100);
         assert_eq!(g.dims, [2]);
         let mut runs = Vec::new();
-        g.for_each_cell_run(&g.spans_around_cell(&[0]), &mut |a, b| runs.push((a, b)));
+        g.for_each_cell_run(&g.spans_around_cell(&[0], &[1]), &mut |a, b| {
+            runs.push((a, b))
+        });
         assert_eq!(runs, vec![(0, 1)]);
     }
 
@@ -301,10 +394,12 @@ mod tests {
         let sbox = SearchBox::new([0.0, 0.0], [10.0, 10.0], [true, true]).unwrap();
         let g = Grid::build(&sbox, &stats([0.0; 2], [9.9; 2], 1.0), 1000);
         assert_eq!(g.dims, [9, 9]);
-        assert!(g.block_needs_image(&[0, 4]) && g.block_needs_image(&[4, 8]));
-        assert!(!g.block_needs_image(&[4, 4]));
+        assert!(g.block_needs_image(&[0, 4], &[1; 2]) && g.block_needs_image(&[4, 8], &[1; 2]));
+        assert!(!g.block_needs_image(&[4, 4], &[1; 2]));
         let mut runs = Vec::new();
-        g.for_each_cell_run(&g.spans_around_cell(&[0, 0]), &mut |a, b| runs.push((a, b)));
+        g.for_each_cell_run(&g.spans_around_cell(&[0, 0], &[1; 2]), &mut |a, b| {
+            runs.push((a, b))
+        });
         // Rows 0, 1 and 8; in each, cells {0, 1} and {8}.
         assert_eq!(
             runs,
@@ -318,7 +413,9 @@ mod tests {
         let g = Grid::build(&sbox, &stats([0.0; 2], [4.5, 2.5], 1.0), 1000);
         assert_eq!(g.dims, [5, 3]);
         let mut runs = Vec::new();
-        g.for_each_cell_run(&g.spans_around_cell(&[4, 0]), &mut |a, b| runs.push((a, b)));
+        g.for_each_cell_run(&g.spans_around_cell(&[4, 0], &[1; 2]), &mut |a, b| {
+            runs.push((a, b))
+        });
         assert_eq!(runs, vec![(3, 4), (8, 9)]);
         assert_eq!(g.coords_of(13), [3, 2]);
         assert!(g.spans_around_point(&[100.0, 0.0], 1.0).is_none());

@@ -27,6 +27,10 @@ pub struct NeighborSearch<const D: usize> {
     /// Points and radii copied in sorted order so each cell's candidates are contiguous in memory.
     pub(crate) sorted_points: Vec<[f64; D]>,
     sorted_radii: Vec<f64>,
+    /// Cell id -> largest radius of its points (0 for an empty cell).
+    cell_max_radius: Vec<f64>,
+    /// Largest radius of the last build.
+    max_radius: f64,
     /// Sorted position -> start of its list within its chunk's buffer.
     pub(crate) list_start: Vec<usize>,
     /// Sorted position -> length of its list.
@@ -53,6 +57,8 @@ impl<const D: usize> NeighborSearch<D> {
             rank: Vec::new(),
             sorted_points: Vec::new(),
             sorted_radii: Vec::new(),
+            cell_max_radius: Vec::new(),
+            max_radius: 0.0,
             list_start: Vec::new(),
             list_len: Vec::new(),
             chunks: Vec::new(),
@@ -121,6 +127,7 @@ impl<const D: usize> NeighborSearch<D> {
         }
         self.grid = Grid::build(sbox, &stats, points.len());
         self.uniform_radius = (stats.min_radius == stats.max_radius).then_some(stats.max_radius);
+        self.max_radius = stats.max_radius;
         self.sort_into_cells(points, radii);
         Ok(true)
     }
@@ -143,6 +150,7 @@ impl<const D: usize> NeighborSearch<D> {
         self.rank.clear();
         self.sorted_points.clear();
         self.sorted_radii.clear();
+        self.cell_max_radius.clear();
         self.list_start.clear();
         self.list_len.clear();
     }
@@ -181,6 +189,13 @@ impl<const D: usize> NeighborSearch<D> {
         self.cell_start.copy_within(0..cells, 1);
         self.cell_start[0] = 0;
 
+        self.cell_max_radius.clear();
+        self.cell_max_radius.resize(cells, 0.0);
+        for (&cell, &radius) in self.cell_of.iter().zip(radii) {
+            let largest = &mut self.cell_max_radius[cell as usize];
+            *largest = largest.max(radius);
+        }
+
         let order = &self.order;
         self.sorted_points.resize(n, [0.0; D]);
         self.sorted_points
@@ -211,6 +226,8 @@ impl<const D: usize> NeighborSearch<D> {
             order: &self.order,
             points: &self.sorted_points,
             radii: &self.sorted_radii,
+            cell_max_radius: &self.cell_max_radius,
+            max_radius: self.max_radius,
             uniform_radius: self.uniform_radius,
         };
         self.chunks[..n_chunks]
