@@ -13,28 +13,10 @@ use crate::grid::Grid;
 use crate::search_box::minimum_image;
 use crate::SearchBox;
 
-/// Output and scratch of one chunk, kept between builds so steady-state builds do not allocate.
-pub(crate) struct ChunkLists<const D: usize> {
-    /// The chunk's lists back to back (original indices). Entries past `used` are scratch the
-    /// branch-free filter may write into; the vector only grows.
-    pub indices: Vec<u32>,
-    used: usize,
-    candidates: Candidates<D>,
-}
-
-impl<const D: usize> Default for ChunkLists<D> {
-    fn default() -> Self {
-        Self {
-            indices: Vec::new(),
-            used: 0,
-            candidates: Candidates::default(),
-        }
-    }
-}
-
-/// The points of the block around the current cell, ascending by original index.
+/// The points of the block around the current cell, ascending by original index: one
+/// chunk's scratch, kept between builds so that steady-state builds do not allocate.
 #[derive(Default)]
-struct Candidates<const D: usize> {
+pub(crate) struct Candidates<const D: usize> {
     /// (original index << 32 | sorted position), sorted.
     keys: Vec<u64>,
     points: Vec<[f64; D]>,
@@ -59,21 +41,18 @@ pub(crate) struct CellView<'a, const D: usize> {
 }
 
 impl<const D: usize> CellView<'_, D> {
-    /// Lists of sorted positions `first .. first + starts.len()`, written to `lists.indices`;
-    /// `starts`/`lens` receive each list's place there.
+    /// Lists of sorted positions `first .. first + starts.len()`, written back to back to
+    /// `indices` (entries past the last list are scratch the branch-free filter may write
+    /// into; the vector only grows); `starts`/`lens` receive each list's place there.
     pub fn fill_chunk(
         &self,
         first: usize,
-        lists: &mut ChunkLists<D>,
-        starts: &mut [usize],
+        indices: &mut Vec<u32>,
+        candidates: &mut Candidates<D>,
+        starts: &mut [u32],
         lens: &mut [u32],
     ) {
-        let ChunkLists {
-            indices,
-            used,
-            candidates,
-        } = lists;
-        *used = 0;
+        let mut used = 0;
         let end = first + starts.len();
         let mut s = first;
         while s < end {
@@ -84,19 +63,19 @@ impl<const D: usize> CellView<'_, D> {
             let needs_image = self.grid.block_needs_image(&coords, &reach);
             let m = candidates.ids.len();
             for s in s..cell_end {
-                if indices.len() < *used + m {
-                    indices.resize(*used + m, 0);
+                if indices.len() < used + m {
+                    indices.resize(used + m, 0);
                 }
-                let out = &mut indices[*used..*used + m];
+                let out = &mut indices[used..used + m];
                 let hits = match (needs_image, self.uniform_radius) {
                     (false, Some(r)) => self.filter_point::<false, true>(s, r, candidates, out),
                     (false, None) => self.filter_point::<false, false>(s, 0.0, candidates, out),
                     (true, Some(r)) => self.filter_point::<true, true>(s, r, candidates, out),
                     (true, None) => self.filter_point::<true, false>(s, 0.0, candidates, out),
                 };
-                starts[s - first] = *used;
+                starts[s - first] = used as u32;
                 lens[s - first] = hits as u32;
-                *used += hits;
+                used += hits;
             }
             s = cell_end;
         }

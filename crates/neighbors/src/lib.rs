@@ -16,7 +16,6 @@
 //! assert!(list.neighbors(2).is_empty());
 //! ```
 
-mod assemble;
 mod brute_force;
 mod chunk_worker;
 mod error;

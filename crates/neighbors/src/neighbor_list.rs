@@ -1,76 +1,100 @@
-//! Compressed-sparse-row storage of neighbour lists.
+//! Neighbour lists, stored where the search wrote them.
+//!
+//! The search fills the lists in fixed chunks of cell-ordered points, one buffer per chunk.
+//! The list keeps those buffers and maps each particle to its list through its sorted
+//! position, instead of copying everything into one array in particle order: the copy was
+//! the largest item of the solver's memory (about 190 B per particle in 2D at h = 2 dx).
 
-/// Compressed-sparse-row neighbour lists: for particle i, `neighbors(i)` is a slice of indices j != i,
-/// sorted ascending.
+use crate::search::CHUNK;
+
+/// Neighbour lists: for particle i, `neighbors(i)` is a slice of indices j != i, sorted
+/// ascending.
 ///
 /// An empty list (zero particles) stores nothing at all, so it equals `NeighborList::default()`.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct NeighborList {
-    /// `offsets[i]..offsets[i + 1]` is particle i's range in `indices`; len n + 1 (or 0 when n = 0).
-    pub(crate) offsets: Vec<usize>,
-    /// All lists back to back; u32 halves the memory of the dominant array.
-    pub(crate) indices: Vec<u32>,
+    /// Particle index -> its sorted position s; the list of s lives in `chunks[s / CHUNK]`.
+    pub(crate) rank: Vec<u32>,
+    /// Sorted position -> start of its list within its chunk's buffer.
+    pub(crate) start: Vec<u32>,
+    /// Sorted position -> length of its list.
+    pub(crate) len: Vec<u32>,
+    /// The lists of sorted positions `k CHUNK .. (k + 1) CHUNK` back to back; entries past
+    /// the last list are scratch of the search. Buffers only grow, so that the time step's
+    /// rebuild allocates nothing.
+    pub(crate) chunks: Vec<Vec<u32>>,
+    /// Sum of list lengths.
+    pub(crate) total: usize,
 }
 
 impl NeighborList {
     /// Neighbours of particle `i`, ascending. An index past the end gives an empty slice.
     #[inline]
     pub fn neighbors(&self, i: usize) -> &[u32] {
-        match (self.offsets.get(i), self.offsets.get(i + 1)) {
-            (Some(&start), Some(&end)) => &self.indices[start..end],
-            _ => &[],
-        }
+        let Some(&s) = self.rank.get(i) else {
+            return &[];
+        };
+        let s = s as usize;
+        let start = self.start[s] as usize;
+        &self.chunks[s / CHUNK][start..start + self.len[s] as usize]
     }
 
     /// Number of particles.
     #[inline]
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.rank.len()
     }
 
     /// True when there are no particles.
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.rank.is_empty()
     }
 
     /// Sum of list lengths (each unordered pair counted twice).
     #[inline]
     pub fn total_pairs(&self) -> usize {
-        self.indices.len()
+        self.total
     }
 
-    /// Raw CSR offsets (len n + 1, or empty when there are no particles), for callers that
-    /// hand the lists to other code (e.g. numpy) without copying.
-    pub fn offsets(&self) -> &[usize] {
-        &self.offsets
-    }
-
-    /// Raw CSR neighbour indices, all lists back to back.
-    pub fn indices(&self) -> &[u32] {
-        &self.indices
+    /// Bytes held (capacity of every buffer), for memory accounting.
+    pub fn bytes(&self) -> usize {
+        4 * (self.rank.capacity() + self.start.capacity() + self.len.capacity())
+            + self.chunks.iter().map(|c| 4 * c.capacity()).sum::<usize>()
     }
 
     /// Forget all particles, keeping the allocations for the next build.
     pub(crate) fn clear(&mut self) {
-        self.offsets.clear();
-        self.indices.clear();
+        self.rank.clear();
+        self.start.clear();
+        self.len.clear();
+        self.total = 0;
     }
 
-    /// Assemble from per-particle lists (already sorted). Used by the brute-force twin.
+    /// Assemble from per-particle lists (already sorted). Used by the brute-force twin: the
+    /// sorted position of particle i is i.
     pub(crate) fn from_lists(lists: &[Vec<u32>]) -> Self {
         let mut out = Self::default();
-        if lists.is_empty() {
-            return out;
-        }
-        out.offsets.reserve(lists.len() + 1);
-        out.offsets.push(0);
-        out.indices.reserve(lists.iter().map(Vec::len).sum());
-        for list in lists {
-            out.indices.extend_from_slice(list);
-            out.offsets.push(out.indices.len());
+        for (block, block_lists) in lists.chunks(CHUNK).enumerate() {
+            let mut buffer = Vec::new();
+            for (k, list) in block_lists.iter().enumerate() {
+                out.rank.push((block * CHUNK + k) as u32);
+                out.start.push(buffer.len() as u32);
+                out.len.push(list.len() as u32);
+                buffer.extend_from_slice(list);
+            }
+            out.total += buffer.len();
+            out.chunks.push(buffer);
         }
         out
+    }
+}
+
+/// Equal when the particle counts and every particle's list are equal (however stored).
+impl PartialEq for NeighborList {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len()
+            && (0..self.len()).all(|i| self.neighbors(i) == other.neighbors(i))
     }
 }
 
@@ -79,7 +103,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn accessors_follow_offsets() {
+    fn accessors_follow_the_lists() {
         let list = NeighborList::from_lists(&[vec![1, 2], vec![0], vec![0]]);
         assert_eq!(list.len(), 3);
         assert!(!list.is_empty());
@@ -91,8 +115,16 @@ mod tests {
             "past the end is empty, not a panic"
         );
         assert_eq!(list.total_pairs(), 4);
-        assert_eq!(list.offsets(), &[0, 2, 3, 4]);
-        assert_eq!(list.indices(), &[1, 2, 0, 0]);
+    }
+
+    #[test]
+    fn lists_past_one_chunk_are_found() {
+        let lists: Vec<Vec<u32>> = (0..2 * CHUNK as u32 + 5).map(|i| vec![i + 1]).collect();
+        let list = NeighborList::from_lists(&lists);
+        assert_eq!(list.chunks.len(), 3);
+        for (i, expected) in lists.iter().enumerate() {
+            assert_eq!(list.neighbors(i), expected.as_slice());
+        }
     }
 
     #[test]

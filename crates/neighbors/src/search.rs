@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::chunk_worker::{CellView, ChunkLists};
+use crate::chunk_worker::{Candidates, CellView};
 use crate::grid::Grid;
 use crate::validate::validate_inputs;
 use crate::{NeighborError, NeighborList, SearchBox};
@@ -31,11 +31,8 @@ pub struct NeighborSearch<const D: usize> {
     cell_max_radius: Vec<f64>,
     /// Largest radius of the last build.
     max_radius: f64,
-    /// Sorted position -> start of its list within its chunk's buffer.
-    pub(crate) list_start: Vec<usize>,
-    /// Sorted position -> length of its list.
-    pub(crate) list_len: Vec<u32>,
-    pub(crate) chunks: Vec<ChunkLists<D>>,
+    /// Per chunk: the candidates of the cell being filled (the lists go to the output).
+    scratch: Vec<Candidates<D>>,
     /// Some(r) when every radius of the last build was exactly r.
     uniform_radius: Option<f64>,
 }
@@ -59,9 +56,7 @@ impl<const D: usize> NeighborSearch<D> {
             sorted_radii: Vec::new(),
             cell_max_radius: Vec::new(),
             max_radius: 0.0,
-            list_start: Vec::new(),
-            list_len: Vec::new(),
-            chunks: Vec::new(),
+            scratch: Vec::new(),
             uniform_radius: None,
         }
     }
@@ -85,8 +80,7 @@ impl<const D: usize> NeighborSearch<D> {
             out.clear();
             return Ok(());
         }
-        self.collect_lists();
-        self.assemble(out);
+        self.collect_lists(out);
         Ok(())
     }
 
@@ -151,8 +145,6 @@ impl<const D: usize> NeighborSearch<D> {
         self.sorted_points.clear();
         self.sorted_radii.clear();
         self.cell_max_radius.clear();
-        self.list_start.clear();
-        self.list_len.clear();
     }
 
     /// Stable counting sort of point indices by cell, then copy points and radii into that order.
@@ -209,15 +201,22 @@ impl<const D: usize> NeighborSearch<D> {
             .for_each(|(dst, &i)| *dst = radii[i as usize]);
     }
 
-    /// Neighbour lists of every point, computed per chunk of cell-ordered points.
-    fn collect_lists(&mut self) {
+    /// Neighbour lists of every point, computed per chunk of cell-ordered points into the
+    /// chunk buffers of `out`, which keeps them where they were written (no copy into
+    /// particle order; see `NeighborList`).
+    fn collect_lists(&mut self, out: &mut NeighborList) {
         let n = self.order.len();
         let n_chunks = n.div_ceil(CHUNK);
-        if self.chunks.len() < n_chunks {
-            self.chunks.resize_with(n_chunks, ChunkLists::default);
+        if self.scratch.len() < n_chunks {
+            self.scratch.resize_with(n_chunks, Candidates::default);
         }
-        self.list_start.resize(n, 0);
-        self.list_len.resize(n, 0);
+        if out.chunks.len() < n_chunks {
+            out.chunks.resize_with(n_chunks, Vec::new);
+        }
+        out.start.resize(n, 0);
+        out.len.resize(n, 0);
+        out.rank.clear();
+        out.rank.extend_from_slice(&self.rank);
         let cells = CellView {
             sbox: &self.sbox,
             grid: &self.grid,
@@ -230,13 +229,15 @@ impl<const D: usize> NeighborSearch<D> {
             max_radius: self.max_radius,
             uniform_radius: self.uniform_radius,
         };
-        self.chunks[..n_chunks]
+        out.chunks[..n_chunks]
             .par_iter_mut()
-            .zip(self.list_start.par_chunks_mut(CHUNK))
-            .zip(self.list_len.par_chunks_mut(CHUNK))
+            .zip(self.scratch[..n_chunks].par_iter_mut())
+            .zip(out.start.par_chunks_mut(CHUNK))
+            .zip(out.len.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(chunk, ((lists, starts), lens))| {
-                cells.fill_chunk(chunk * CHUNK, lists, starts, lens);
+            .for_each(|(chunk, (((indices, candidates), starts), lens))| {
+                cells.fill_chunk(chunk * CHUNK, indices, candidates, starts, lens);
             });
+        out.total = out.len.iter().map(|&l| l as usize).sum();
     }
 }
