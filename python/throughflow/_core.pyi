@@ -47,6 +47,12 @@ class TimeStepSettings(TypedDict):
     dt_max: float
     dt_min: float  # a step below this is a blow-up
 
+class ParticleShiftingSettings(TypedDict):
+    # each step fluid particles move by -coefficient h U dt grad C, capped at max_fraction
+    # of their spacing (U: the largest fluid speed)
+    coefficient: float
+    max_fraction: float
+
 class DuctAreaSettings(TypedDict):
     # A(x) and dA/dx at increasing x (cubic Hermite in between, constant beyond the ends).
     # With a duct (1D only) `rho` is the linear density rho A, `p` is p A, masses are per
@@ -66,6 +72,7 @@ class PhysicsSettings(TypedDict):
     repulsion: RepulsionSettings | None
     density_diffusion: DensityDiffusionSettings | None  # absent or None: off
     wall_contact: WallContactSettings | None  # absent or None: off
+    particle_shifting: ParticleShiftingSettings | None  # absent or None: off
     time_step: TimeStepSettings
     duct_area: DuctAreaSettings | None  # absent or None: no duct
 

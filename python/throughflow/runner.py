@@ -112,6 +112,8 @@ def physics_settings(case: Case) -> dict[str, Any]:
         "density_diffusion": physics.density_diffusion.model_dump()
         if physics.density_diffusion else None,
         "wall_contact": physics.wall_contact.model_dump() if physics.wall_contact else None,
+        "particle_shifting": physics.particle_shifting.model_dump()
+        if physics.particle_shifting else None,
         "duct_area": None,  # set from the set-up's initial state (a nozzle's A(x))
         "time_step": {
             "scheme": step.scheme,

@@ -1,7 +1,9 @@
 """The paper's Re = 40 cylinder (section 6.2, Figs. 7-9) against the finite-volume reference.
 
-Runs ``cases/cylinder_re40_prescribed.toml`` (paper set-up (a)) and
-``cases/cylinder_re40_nonreflecting.toml`` (set-up (b)) as they stand through the Python API,
+Runs ``cases/cylinder_re40_prescribed.toml`` (paper set-up (a)),
+``cases/cylinder_re40_nonreflecting.toml`` (set-up (b)) and, beyond the paper,
+``cases/cylinder_re40_shifting.toml`` ((b) with particle shifting in place of the repulsive
+term) as they stand through the Python API,
 exactly what ``throughflow run CASE`` runs, and puts their figures beside the reference of the
 same geometry (``../shared/reference/cylinder_re40_w8``: OpenFOAM, incompressible,
 mesh-converged) and the issue's targets:
@@ -14,12 +16,13 @@ mesh-converged) and the issue's targets:
 * no fluid particle inside the body; a steady run in under 15 minutes (wall time and
   particle-steps/s reported).
 
-``--spacing`` adds a resolution study: the non-reflecting case at each dx / D given (Cd and
-L/D against dx).
+``--spacing`` adds a resolution study: the non-reflecting case (or ``--study-case``) at each
+dx / D given (Cd and L/D against dx).
 
 Writes, next to this file (or into ``--out-dir``): ``results.json``, ``cp_theta.png`` (both
 set-ups with RMS error bars over the reference, as the paper's Figs. 7-8), ``forces.png``
-(Cd(t), Cl(t)) and ``speed.png`` (|u|/U near the body for the non-reflecting run, Fig. 9).
+(Cd(t), Cl(t)), ``speed.png`` (|u|/U near the body for the non-reflecting run, Fig. 9) and
+``speed_shifting.png`` (the same for the shifting run).
 
 Usage (from the repository root)::
 
@@ -59,7 +62,9 @@ from throughflow.setups.cylinder_plots import draw_cp, draw_forces, draw_speed
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 REFERENCE = REPO.parent / "shared" / "reference" / "cylinder_re40_w8"
-CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")
+CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")  # the paper's (a), (b)
+SHIFTING = "cylinder_re40_shifting"  # beyond the paper: (b) with particle shifting
+ALL_CASES = (*CASES, SHIFTING)
 TARGETS = {"cd_rel": 0.03, "recirculation_rel": 0.05, "separation_deg": 2.0, "cp_abs": 0.05,
            "cl_abs": 0.01, "rms_cut": 5.0, "wall_minutes": 15.0}
 
@@ -162,10 +167,13 @@ def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> l
     fig, axes = plots.new_figure(1, 1, width=8, height=5)
     ax = axes[0, 0]
     ax.plot(ref["theta"], ref["cp"], "k-", lw=1.5, label="finite volume (OpenFOAM)")
-    for name, style in zip(CASES, ({"fmt": "s", "ms": 3, "color": "C3"},
-                                   {"fmt": "o", "ms": 3, "color": "C0"}), strict=True):
+    for name, style in zip(ALL_CASES, ({"fmt": "s", "ms": 3, "color": "C3"},
+                                       {"fmt": "o", "ms": 3, "color": "C0"},
+                                       {"fmt": "^", "ms": 3, "color": "C2"}), strict=True):
         if name in results:
             draw_cp(ax, results[name].summary, results[name].boundaries, **style)
+            if name == SHIFTING:  # same boundaries as (b): say what differs
+                ax.get_lines()[-1].set_label("Giles, particle shifting (beyond the paper)")
     ax.legend()
     fig.suptitle("Re = 40 cylinder: surface pressure (time mean, RMS error bars)")
     paths = [plots.save(fig, out_dir / "cp_theta.png")]
@@ -179,13 +187,15 @@ def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> l
         ax.legend(fontsize=8)
     paths.append(plots.save(fig, out_dir / "forces.png"))
 
-    if CASES[1] in results and results[CASES[1]].final:
-        result = results[CASES[1]]
+    for name, file in ((CASES[1], "speed.png"), (SHIFTING, "speed_shifting.png")):
+        if name not in results or not results[name].final:
+            continue
+        result = results[name]
         fig, axes = plots.new_figure(1, 1, width=9, height=5)
         contours = draw_speed(axes[0, 0], result.final, 1.0, 0.5)
         fig.colorbar(contours, ax=axes[0, 0], label="|u| / U")
-        fig.suptitle(f"{CASES[1]}: speed at t U/D = {result.time:.4g}")
-        paths.append(plots.save(fig, out_dir / "speed.png"))
+        fig.suptitle(f"{name}: speed at t U/D = {result.time:.4g}")
+        paths.append(plots.save(fig, out_dir / file))
     return [str(p) for p in paths]
 
 
@@ -194,7 +204,9 @@ def main() -> None:
     parser.add_argument("--out-dir", type=Path, default=HERE)
     parser.add_argument("--runs-dir", type=Path, default=None)
     parser.add_argument("--spacing", type=float, nargs="*", default=[],
-                        help="dx / D values for the resolution study (non-reflecting case)")
+                        help="dx / D values for the resolution study (of --study-case)")
+    parser.add_argument("--study-case", choices=[CASES[1], SHIFTING], default=CASES[1],
+                        help="the case of the resolution study")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         help="an override for every run, e.g. --set time.end=40")
     parser.add_argument("--from-runs", type=Path, default=None,
@@ -202,24 +214,27 @@ def main() -> None:
     args = parser.parse_args()
     ref = reference()
     if args.from_runs is not None:
-        results = {name: stored(args.from_runs / name) for name in CASES
+        results = {name: stored(args.from_runs / name) for name in ALL_CASES
                    if (args.from_runs / name / "summary.json").exists()}
     else:
         results = {name: from_result(run_case(name, args.overrides, args.runs_dir))
-                   for name in CASES}
+                   for name in ALL_CASES}
     figures = {name: compare(r.summary, ref) for name, r in results.items()}
     rms = [figures.get(n, {}).get("cp_rms_mean") for n in CASES]
     cut = rms[0] / rms[1] if all(v for v in rms) else None
     study = []
     if args.from_runs is not None:
-        for folder in sorted(args.from_runs.glob(f"{CASES[1]}_dx*")):
-            if (folder / "summary.json").exists():
-                summary = stored(folder).summary
-                study.append({"spacing_ratio": summary.get("dx"), **compare(summary, ref)})
+        for name in (CASES[1], SHIFTING):
+            for folder in sorted(args.from_runs.glob(f"{name}_dx*")):
+                if (folder / "summary.json").exists():
+                    summary = stored(folder).summary
+                    study.append({"case": name, "spacing_ratio": summary.get("dx"),
+                                  **compare(summary, ref)})
     for spacing in args.spacing:
-        r = run_case(CASES[1], [*args.overrides, f"setup.spacing_ratio={spacing}"],
-                     args.runs_dir, f"{CASES[1]}_dx{spacing:g}")
-        study.append({"spacing_ratio": spacing, **compare(r.summary, ref)})
+        name = args.study_case
+        r = run_case(name, [*args.overrides, f"setup.spacing_ratio={spacing}"],
+                     args.runs_dir, f"{name}_dx{spacing:g}")
+        study.append({"case": name, "spacing_ratio": spacing, **compare(r.summary, ref)})
     out = {
         "what": "Re = 40 cylinder, M = 0.1, periodic width 8 D, against OpenFOAM of the same "
                 "geometry (reference/cylinder_re40_w8)",

@@ -51,6 +51,15 @@ pub struct Repulsion {
     pub exponent: f64,
 }
 
+/// Particle shifting down the concentration gradient, physics/particle_shifting.rs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleShifting {
+    /// A in delta x = -A h U dt grad C (Skillen et al. 2013: 1-6; 2 is the usual choice).
+    pub coefficient: f64,
+    /// The largest shift per step as a fraction of the particle's spacing.
+    pub max_fraction: f64,
+}
+
 /// Fluid-wall contact force (Monaghan 1994), physics/wall_contact.rs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallContact {
@@ -132,6 +141,8 @@ pub struct PhysicsSettings {
     pub density_diffusion: Option<DensityDiffusion>,
     /// Beyond the paper: a contact force that keeps fluid out of walls.
     pub wall_contact: Option<WallContact>,
+    /// Beyond the paper: fluid particles shifted down the concentration gradient each step.
+    pub particle_shifting: Option<ParticleShifting>,
     pub time_step: TimeStepControl,
     /// Quasi-1D duct of varying cross-section (1D only); None for plain 1D/2D/3D flow.
     pub duct: Option<DuctArea>,
@@ -198,6 +209,16 @@ impl PhysicsSettings {
                 c.strength > 0.0 && c.strength.is_finite() && c.range > 0.0 && c.range <= 1.0,
                 "physics.wall_contact",
                 "strength must be finite and > 0, range in (0, 1] wall spacings",
+            )?;
+        }
+        if let Some(s) = self.particle_shifting {
+            require(
+                s.coefficient > 0.0
+                    && s.coefficient.is_finite()
+                    && s.max_fraction > 0.0
+                    && s.max_fraction <= 0.5,
+                "physics.particle_shifting",
+                "coefficient must be finite and > 0 (2 is the usual value), max_fraction in (0, 0.5]",
             )?;
         }
         if let Some(d) = self.density_diffusion {

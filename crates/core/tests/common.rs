@@ -54,6 +54,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         repulsion: None,
         density_diffusion: None,
         wall_contact: None,
+        particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,
     }

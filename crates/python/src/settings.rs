@@ -6,8 +6,9 @@ use pyo3::types::PyDict;
 use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
-    ArtificialViscosity, DensityDiffusion, KernelCorrection, PhysicalViscosity, PhysicsSettings,
-    Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch, WallContact,
+    ArtificialViscosity, DensityDiffusion, KernelCorrection, ParticleShifting, PhysicalViscosity,
+    PhysicsSettings, Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch,
+    WallContact,
 };
 
 fn required<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -98,6 +99,14 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    let particle_shifting = optional_table(d, "particle_shifting")?
+        .map(|t| -> PyResult<_> {
+            Ok(ParticleShifting {
+                coefficient: required(&t, "coefficient")?,
+                max_fraction: required(&t, "max_fraction")?,
+            })
+        })
+        .transpose()?;
     let ts = optional_table(d, "time_step")?
         .ok_or_else(|| PyValueError::new_err("settings key 'time_step' is missing"))?;
     // Absent: two evaluations per step (the robust default).
@@ -142,6 +151,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         repulsion,
         density_diffusion,
         wall_contact,
+        particle_shifting,
         time_step,
         duct,
     };

@@ -107,6 +107,20 @@ class WallContact(CaseModel):
                                      "in place sit a spacing away)", examples=[0.9])
 
 
+class ParticleShifting(CaseModel):
+    """``[physics.particle_shifting]``: each step, fluid particles move down the gradient of
+    the particle concentration by -A h U dt grad C (beyond the paper; Skillen et al. 2013),
+    which keeps the distribution regular without the momentum exchange of the repulsive
+    term (``validation/taylor_green/README.md``)."""
+
+    coefficient: float = Field(default=2.0, gt=0,
+                               description="A, the strength (1-6 in the literature)",
+                               examples=[2.0])
+    max_fraction: float = Field(default=0.1, gt=0, le=0.5,
+                                description="the largest shift per step, in particle spacings",
+                                examples=[0.1])
+
+
 class PhysicsSettings(CaseModel):
     """``[physics]``: which terms are on. An absent sub-table means that term is off."""
 
@@ -122,6 +136,7 @@ class PhysicsSettings(CaseModel):
     repulsion: Repulsion | None = None
     density_diffusion: DensityDiffusion | None = None
     wall_contact: WallContact | None = None
+    particle_shifting: ParticleShifting | None = None
 
 
 class TimeStepSettings(CaseModel):

@@ -10,6 +10,7 @@ pub mod density_diffusion;
 pub mod duct;
 pub mod pair_geometry;
 pub mod particle_factors;
+pub mod particle_shifting;
 pub mod physical_viscosity;
 pub mod pressure;
 pub mod rates;

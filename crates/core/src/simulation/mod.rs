@@ -32,6 +32,7 @@ use crate::integrate::{stable_time_step, TimeStepLimit};
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::ParticleFactors;
+use crate::physics::particle_shifting::apply_shifts;
 use crate::physics::rates::{compute_corrected_rates, compute_rates, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme};
@@ -300,6 +301,12 @@ impl<const D: usize> Simulation<D> {
             // (dropped before the second evaluation allocates its own: memory per particle)
             let rates = self.evaluate_rates(!two)?;
             correct(&mut self.particles, dt, &previous, &rates);
+        }
+        if let Some(shifting) = self.settings.particle_shifting {
+            // After the kick, so the second evaluation sees the step's final positions; the
+            // shifts (far below a spacing) leave the neighbour lists standing.
+            let shifts = shifting.shifts(&self.particles, &self.neighbors, &self.sbox, dt);
+            apply_shifts(&mut self.particles, &shifts);
         }
         self.previous_rates = previous;
         self.update_equation_of_state();
