@@ -154,7 +154,8 @@ SHORT = {"sod": ["time.end=0.02", "time.output_interval=0.01", "setup.n_left=80"
             for name in ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting",
                          "cylinder_re40_shifting",
                          "cylinder_re100_graded", "cylinder_re100_uniform",
-                         "cylinder_re100_graded_w16", "cylinder_re100_graded_w32")}}
+                         "cylinder_re100_graded_w16", "cylinder_re100_graded_w32",
+                         "cylinder_re100_graded_shifting")}}
 
 
 @pytest.mark.parametrize("path", CASE_FILES, ids=[p.stem for p in CASE_FILES])

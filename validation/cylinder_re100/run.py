@@ -1,7 +1,9 @@
 """Vortex shedding at Re = 100 (paper section 6.3, Fig. 10; issue 6): St, Cd and the lift
 amplitude of the graded 8 D case, its uniform twin, and the domain-width study (8, 16, 32 D)
 beside the unconfined literature (``../shared/REFERENCES.md``: St 0.164-0.165, Cd 1.33-1.36,
-Cl amplitude 0.33-0.34) and the paper's St = 0.18 at 8 D.
+Cl amplitude 0.33-0.34) and the paper's St = 0.18 at 8 D; and, beyond the paper, the graded
+8 D case with particle shifting in place of the repulsive term
+(``cylinder_re100_graded_shifting``).
 
 Targets (issue 6):
 
@@ -48,7 +50,8 @@ from throughflow.runner import run
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 CASES = ("cylinder_re100_graded", "cylinder_re100_uniform", "cylinder_re100_graded_w16",
-         "cylinder_re100_graded_w32")
+         "cylinder_re100_graded_w32", "cylinder_re100_graded_shifting")
+SHIFTING = "cylinder_re100_graded_shifting"  # beyond the paper: shifting, no repulsion
 WIDTH_STUDY = ("cylinder_re100_graded", "cylinder_re100_graded_w16",
                "cylinder_re100_graded_w32")
 UNCONFINED = {"strouhal": 0.164, "cd_mean": 1.34, "cl_amplitude": 0.335}
@@ -83,6 +86,11 @@ def compare(results: dict[str, dict[str, Any]]) -> dict[str, Any]:
                             "minutes": minutes,
                             "met_time": minutes <= TARGETS["graded_minutes"]
                             and graded["periodic_10"]}
+    shifting = results.get(SHIFTING)
+    if graded and shifting:
+        out["shifting_vs_repulsion_8d"] = {
+            key: {"repulsion": graded[key], "shifting": shifting[key]}
+            for key in ("strouhal", "cd_mean", "cl_amplitude", "n_periods")}
     widest = max((results[n] for n in WIDTH_STUDY if n in results and results[n]["strouhal"]),
                  key=lambda r: r["width"], default=None)
     if widest:
