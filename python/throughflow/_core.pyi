@@ -52,6 +52,7 @@ class ParticleShiftingSettings(TypedDict):
     # of their spacing (U: the largest fluid speed)
     coefficient: float
     max_fraction: float
+    near_walls: bool  # false: fluid particles with a wall neighbour are not shifted
 
 class DuctAreaSettings(TypedDict):
     # A(x) and dA/dx at increasing x (cubic Hermite in between, constant beyond the ends).

@@ -50,7 +50,8 @@ def settings(reynolds: float, zeta: float, shifting: float | None) -> dict[str, 
     s["physical_viscosity"] = {"mu": 1.0 / reynolds}  # rho = U = L = 1
     s["repulsion"] = None if zeta == 0 else dict(s["repulsion"], zeta=zeta)
     s["particle_shifting"] = (None if shifting is None
-                              else {"coefficient": shifting, "max_fraction": 0.1})
+                              else {"coefficient": shifting, "max_fraction": 0.1,
+                                    "near_walls": True})
     return s
 
 

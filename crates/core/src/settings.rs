@@ -58,6 +58,8 @@ pub struct ParticleShifting {
     pub coefficient: f64,
     /// The largest shift per step as a fraction of the particle's spacing.
     pub max_fraction: f64,
+    /// Whether fluid particles with a wall neighbour are shifted too.
+    pub near_walls: bool,
 }
 
 /// Fluid-wall contact force (Monaghan 1994), physics/wall_contact.rs.

@@ -104,6 +104,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             Ok(ParticleShifting {
                 coefficient: required(&t, "coefficient")?,
                 max_fraction: required(&t, "max_fraction")?,
+                near_walls: required(&t, "near_walls")?,
             })
         })
         .transpose()?;

@@ -119,6 +119,10 @@ class ParticleShifting(CaseModel):
     max_fraction: float = Field(default=0.1, gt=0, le=0.5,
                                 description="the largest shift per step, in particle spacings",
                                 examples=[0.1])
+    near_walls: bool = Field(default=True,
+                             description="shift fluid particles within a support of a wall too "
+                                         "(false: they keep their positions)",
+                             examples=[True])
 
 
 class PhysicsSettings(CaseModel):

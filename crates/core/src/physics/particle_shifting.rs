@@ -17,7 +17,10 @@
 //! keeps its velocity and internal energy), and the error it makes is that of carrying a
 //! particle's values over a distance ~U dt ||grad C|| h, far below a spacing.
 //!
-//! Only fluid particles move; walls are fixed and zone particles follow their zone.
+//! Only fluid particles move; walls are fixed and zone particles follow their zone. With
+//! `near_walls` false, fluid particles within a support of a wall particle (any wall
+//! neighbour) do not move either: the wall's layered particles and its contact force set
+//! the near-wall layer, and the shift would work against them.
 
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, SearchBox};
@@ -45,6 +48,15 @@ impl ParticleShifting {
             .into_par_iter()
             .map(|a| {
                 if particles.kind[a] != ParticleKind::Fluid || speed == 0.0 {
+                    return [0.0; D];
+                }
+                let touches_wall = || {
+                    neighbors
+                        .neighbors(a)
+                        .iter()
+                        .any(|&b| particles.kind[b as usize] == ParticleKind::Wall)
+                };
+                if !self.near_walls && touches_wall() {
                     return [0.0; D];
                 }
                 let mut grad_c = [0.0; D];
@@ -125,6 +137,7 @@ mod tests {
         let shifting = ParticleShifting {
             coefficient: 2.0,
             max_fraction: 0.2,
+            near_walls: true,
         };
         shifting.shifts(p, &list, sbox, 0.001)
     }
@@ -189,6 +202,7 @@ mod tests {
         let shifting = ParticleShifting {
             coefficient: 2.0,
             max_fraction: 0.05,
+            near_walls: true,
         };
         // a huge step: every shift is capped
         let worst = shifting
