@@ -171,9 +171,10 @@ def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> l
                                        {"fmt": "o", "ms": 3, "color": "C0"},
                                        {"fmt": "^", "ms": 3, "color": "C2"}), strict=True):
         if name in results:
-            draw_cp(ax, results[name].summary, results[name].boundaries, **style)
-            if name == SHIFTING:  # same boundaries as (b): say what differs
-                ax.get_lines()[-1].set_label("Giles, particle shifting (beyond the paper)")
+            label = results[name].boundaries
+            if name == SHIFTING:  # the same boundaries as (b): say what differs
+                label = "giles, particle shifting (beyond the paper)"
+            draw_cp(ax, results[name].summary, label, **style)
     ax.legend()
     fig.suptitle("Re = 40 cylinder: surface pressure (time mean, RMS error bars)")
     paths = [plots.save(fig, out_dir / "cp_theta.png")]
