@@ -145,10 +145,7 @@ mod tests {
     #[test]
     fn a_regular_lattice_does_not_move() {
         let (p, sbox) = lattice(20, 0.0);
-        let worst = shifts_of(&p, &sbox)
-            .iter()
-            .map(norm)
-            .fold(0.0, f64::max);
+        let worst = shifts_of(&p, &sbox).iter().map(norm).fold(0.0, f64::max);
         assert!(worst < 1e-14, "shift {worst:e} on a lattice");
     }
 
