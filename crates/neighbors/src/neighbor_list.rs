@@ -57,12 +57,6 @@ impl NeighborList {
         self.total
     }
 
-    /// Bytes held (capacity of every buffer), for memory accounting.
-    pub fn bytes(&self) -> usize {
-        4 * (self.rank.capacity() + self.start.capacity() + self.len.capacity())
-            + self.chunks.iter().map(|c| 4 * c.capacity()).sum::<usize>()
-    }
-
     /// Forget all particles, keeping the allocations for the next build.
     pub(crate) fn clear(&mut self) {
         self.rank.clear();

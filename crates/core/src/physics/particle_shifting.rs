@@ -40,10 +40,12 @@ impl ParticleShifting {
         sbox: &SearchBox<D>,
         dt: f64,
     ) -> Vec<Vector<D>> {
+        // the largest fluid speed (a max: the same for any thread count)
         let speed = (0..particles.len())
+            .into_par_iter()
             .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
             .map(|i| norm(&particles.v[i]))
-            .fold(0.0, f64::max);
+            .reduce(|| 0.0, f64::max);
         (0..particles.len())
             .into_par_iter()
             .map(|a| {
@@ -128,12 +130,17 @@ mod tests {
         (p, sbox)
     }
 
-    fn shifts_of(p: &Particles<2>, sbox: &SearchBox<2>) -> Vec<Vector<2>> {
+    fn neighbor_list(p: &Particles<2>, sbox: &SearchBox<2>) -> NeighborList {
         let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
         let mut list = NeighborList::default();
         NeighborSearch::new()
             .update(sbox, &p.x, &radii, &mut list)
             .unwrap();
+        list
+    }
+
+    fn shifts_of(p: &Particles<2>, sbox: &SearchBox<2>) -> Vec<Vector<2>> {
+        let list = neighbor_list(p, sbox);
         let shifting = ParticleShifting {
             coefficient: 2.0,
             max_fraction: 0.2,
@@ -154,11 +161,7 @@ mod tests {
         // the concentration C = sum V_b W_ab spreads less after a few shifts
         let (mut p, sbox) = lattice(20, 0.25);
         let spread = |p: &Particles<2>| {
-            let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
-            let mut list = NeighborList::default();
-            NeighborSearch::new()
-                .update(&sbox, &p.x, &radii, &mut list)
-                .unwrap();
+            let list = neighbor_list(p, &sbox);
             let c: Vec<f64> = (0..p.len())
                 .map(|a| {
                     p.volume(a) * CubicSpline::<2>::value(0.0, p.h[a])
@@ -191,11 +194,7 @@ mod tests {
     #[test]
     fn shifts_never_exceed_the_cap() {
         let (p, sbox) = lattice(20, 0.45);
-        let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
-        let mut list = NeighborList::default();
-        NeighborSearch::new()
-            .update(&sbox, &p.x, &radii, &mut list)
-            .unwrap();
+        let list = neighbor_list(&p, &sbox);
         let shifting = ParticleShifting {
             coefficient: 2.0,
             max_fraction: 0.05,
