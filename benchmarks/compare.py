@@ -15,8 +15,9 @@ the same number of steps.
   with ``--nx nx --lt 30 --wt 8`` (the same 15 D x 8 D channel), run by the PySPH
   interpreter given by ``--pysph-python`` (a benchmark-only virtual environment, see
   ``benchmarks/README.md``), with ``--no-openmp`` and with ``--openmp`` (2 threads). PySPH's
-  start-up (code generation and compilation, cached after the first run) is taken out by
-  running each configuration for ``steps`` and for ``2 steps`` and timing the difference.
+  start-up is left out: a first one-step run generates and compiles the code (cached), and
+  the time is the difference of the time loops ("Run took" in its output) of runs of
+  ``steps`` and ``2 steps``.
 
 Configurations alternate (throughflow, PySPH, throughflow, ...) within each repeat so a
 noisy moment hits both codes; the fastest repeat is reported. Each code's particle-steps/s
@@ -48,18 +49,12 @@ DEFAULT_PYSPH = ROOT / ".venv-bench" / "bin" / "python"
 
 def throughflow_worker(nx: int, steps: int, threads: int, h_over_dx: float) -> dict:
     """Build the cylinder case at dx = D / nx, take the warm-up steps, time ``steps``."""
-    from throughflow import _core
     from throughflow.case import load_case
-    from throughflow.runner import physics_settings
+    from throughflow.runner import new_simulation
 
     case = load_case(CASE, [f"setup.spacing_ratio={1.0 / nx}",
                             f"setup.smoothing_ratio={h_over_dx}"])
-    initial = case.setup_spec.make_initial(case)
-    settings = physics_settings(case)
-    settings["duct_area"] = initial.duct_area
-    sim = _core.Simulation(2, settings, initial.particles(), initial.domain, threads,
-                           initial.zones or None)
-    sim.set_wall_force_gauge(initial.wall_force_gauge)
+    sim = new_simulation(case, case.setup_spec.make_initial(case), threads)
     sim.advance(1e300, WARMUP_STEPS)
     n = sim.n_particles
     cpu0, start = time.process_time(), time.perf_counter()
@@ -89,42 +84,44 @@ def pysph_command(python: Path, nx: int, steps: int, openmp: bool, out: Path) ->
 
 
 def _pysph_seconds(python: Path, nx: int, steps: int, openmp: bool) -> tuple[float, int]:
-    """Wall seconds of one PySPH run of ``steps`` steps, and its particle count (from its
-    log)."""
+    """The seconds PySPH's own log gives its time loop ("Run took", set-up and code
+    generation excluded) in one run of ``steps`` steps, and its particle count."""
     out = Path(tempfile.mkdtemp(prefix="pysph_bench_"))
     env = {**os.environ, "OMP_NUM_THREADS": "2" if openmp else "1"}
     try:
-        start = time.perf_counter()
         done = subprocess.run(pysph_command(python, nx, steps, openmp, out), env=env,
                               capture_output=True, text=True, check=False)
-        seconds = time.perf_counter() - start
         if done.returncode != 0:
             raise SystemExit(f"PySPH failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
-        return seconds, _pysph_particles(out)
+        return _pysph_run_seconds(done.stdout), _pysph_particles(out)
     finally:
         shutil.rmtree(out, ignore_errors=True)
 
 
+def _pysph_run_seconds(stdout: str) -> float:
+    for line in stdout.splitlines():
+        if line.startswith("Run took:"):
+            return float(line.split(":", 1)[1].split()[0])
+    raise SystemExit(f"no 'Run took' line in PySPH's output:\n{stdout[-2000:]}")
+
+
 def _pysph_particles(out: Path) -> int:
-    """The particle count PySPH logged (its log lists each array's size)."""
-    total = 0
+    """The particle count PySPH logged: the "Total: N" line under "No of particles"
+    (fluid, inlet, outlet, solid, wall and ghost-inlet arrays)."""
     for log in out.glob("*.log"):
         for line in log.read_text().splitlines():
-            # "Number of particles in fluid: 9720" style lines; sum every array's count
-            if "particles" in line.lower() and ":" in line:
-                tail = line.rsplit(":", 1)[1].strip()
-                if tail.isdigit():
-                    total += int(tail)
-    return total
+            if line.strip().startswith("Total:"):
+                return int(line.split(":", 1)[1])
+    return 0
 
 
 def run_pysph(python: Path, nx: int, steps: int, openmp: bool) -> dict:
+    _pysph_seconds(python, nx, 1, openmp)  # generates and compiles the code (cached)
     short, n = _pysph_seconds(python, nx, steps, openmp)
     long, _ = _pysph_seconds(python, nx, 2 * steps, openmp)
-    seconds = long - short
+    seconds = long - short  # the first steps' own costs cancel
     return {"code": "pysph", "config": "--openmp (2 threads)" if openmp else "--no-openmp",
             "nx": nx, "n": n, "steps": steps, "seconds": seconds,
-            "startup_seconds": short - seconds,
             "particle_steps_per_second": n * steps / seconds if seconds > 0 and n else None}
 
 
@@ -142,7 +139,7 @@ def table(rows: list[dict]) -> str:
             per_step = r["seconds"] / r["steps"]
             lines.append(f"{nx:>4} {r['code']:<12} {r['config']:<22} {r['n']:>10,} "
                          f"{r['steps']:>6} {per_step:>9.4f} "
-                         f"{rate if rate is None else format(rate, '.3e'):>17} {ratio:>14}")
+                         f"{'n/a' if rate is None else format(rate, '.3e'):>17} {ratio:>14}")
     return "\n".join(lines)
 
 

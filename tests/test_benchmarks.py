@@ -41,3 +41,29 @@ def test_the_peer_comparison_runs_throughflow_on_a_tiny_cylinder(tmp_path: Path)
     assert {row["config"] for row in rows} == {"1 thread", "2 threads"}
     assert all(row["n"] > 3000 and row["particle_steps_per_second"] > 0 for row in rows)
     assert "throughflow" in done.stdout
+
+
+def test_the_pysph_log_parsers_read_the_time_loop_and_the_particle_count(tmp_path: Path) -> None:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        import compare
+    finally:
+        sys.path.pop(0)
+    (tmp_path / "flow_past_cylinder_2d.log").write_text(
+        "INFO|...|Generating output\nNo of particles:\n  fluid: 2972\n  inlet: 280\n"
+        "  wall: 1246\n  Total: 5072\n----\n")
+    assert compare._pysph_particles(tmp_path) == 5072
+    assert compare._pysph_run_seconds("Setup took: 1.59 secs\nRun took: 0.58146 secs\n") == 0.58146
+
+
+def test_the_graded_cost_benchmark_runs_both_cases(tmp_path: Path) -> None:
+    out = tmp_path / "cost.json"
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "graded_cost.py"), "--steps", "1",
+         "--repeat", "1", "--threads", "1", "--json", str(out)],
+        capture_output=True, text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stderr
+    result = json.loads(out.read_text())
+    graded, uniform = result["runs"]
+    assert graded["n"] < uniform["n"]
+    assert 0.0 < result["cost_ratio"]

@@ -17,7 +17,7 @@ CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")
 SUMMARY_KEYS = {"cd_mean", "cd_pressure", "cd_viscous", "cl_mean", "cl_rms",
                 "recirculation_length", "separation_angle_deg", "cp_theta", "cp_rms_mean",
                 "particles_inside_body", "particles_past_wall_ring", "mass_budget_error",
-                "steady"}
+                "steady", "cp_theta_traction", "separation_angle_shear_deg"}
 NO_FILES = ["output.snapshots=false", "output.paraview=false", "output.plots=false"]
 
 
@@ -117,6 +117,36 @@ def test_recirculation_length_and_separation_angle() -> None:
     assert measures.separation_angle(theta, np.ones_like(theta)) is None
 
 
+def test_the_surface_traction_recovers_a_smooth_pressure_and_keeps_the_total() -> None:
+    # Two wall rings, each particle carrying the force -(p(theta) n + tau t) ds of its arc
+    # (half on each ring): the tent spreading gives back p and tau to second order in the
+    # ring spacing (p spans 4: within 1.25% of that at dx = D / 20), and the integral over
+    # the surface is the sum of the particles' forces.
+    R, dx = 0.5, 0.05
+    x, f = [], []
+    for ring, r in enumerate((R - 0.5 * dx, R - 1.5 * dx)):
+        n = 2 * round(math.pi * R / dx)
+        for k in range(n):
+            phi = 2.0 * math.pi * (k + 0.5 * ring) / n
+            pos = np.array([r * math.cos(phi), r * math.sin(phi)])
+            theta = math.atan2(abs(pos[1]), -pos[0])
+            normal = pos / r
+            tangent = np.array([math.sin(theta), math.copysign(1.0, pos[1]) * math.cos(theta)])
+            p, tau = 1.0 - 4.0 * math.sin(theta) ** 2, 0.3 * math.sin(2.0 * theta)
+            x.append(pos)
+            f.append(-(p * normal) * math.pi * R / n + tau * tangent * math.pi * R / n)
+    theta = np.arange(0.0, 181.0, 5.0)
+    width = math.degrees(dx / (R - 0.5 * dx))
+    normal, shear = measures.surface_traction(np.array(x), np.array(f), theta, width, R)
+    exact = 1.0 - 4.0 * np.sin(np.radians(theta)) ** 2
+    np.testing.assert_allclose(-normal, exact, atol=0.05)
+    np.testing.assert_allclose(shear, 0.3 * np.sin(2.0 * np.radians(theta)), atol=0.01)
+    fine = np.arange(0.0, 180.0 + 1e-9, 0.25)
+    total_n, _ = measures.surface_traction(np.array(x), np.array(f), fine, width, R)
+    forces_n = sum(float(fi @ (xi / np.hypot(*xi))) for xi, fi in zip(x, f, strict=True))
+    assert np.trapezoid(total_n, np.radians(fine)) * 2.0 * R == pytest.approx(forces_n, rel=1e-3)
+
+
 def test_the_steady_criterion_filters_the_ripple() -> None:
     t = np.arange(0.0, 80.0, 0.25)
     ripple = 0.05 * np.sin(2 * np.pi * t / 1.5)
@@ -145,4 +175,8 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
     # and a drag of the order of the steady one (1.87; the start-up transient is in it)
     cp = {row[0]: row[1] for row in summary["cp_theta"]}
     assert cp[0.0] - cp[90.0] > 1.0
+    # the same from the force on the wall particles
+    assert len(summary["cp_theta_traction"]) == 37
+    cp_traction = {row[0]: row[1] for row in summary["cp_theta_traction"]}
+    assert cp_traction[0.0] - cp_traction[90.0] > 1.0
     assert 1.0 < summary["cd_mean"] < 4.0

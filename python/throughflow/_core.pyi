@@ -249,6 +249,9 @@ class Simulation:
     def arrays(self) -> dict[str, npt.NDArray[np.generic]]:
         """Copies of the particle arrays: x, v, rho, e, p, c, m, h, kind, id, and ``zone``
         (int32: the index in ``zones`` of each zone particle, -1 outside zones)."""
+    def wall_particle_forces(self) -> dict[str, npt.NDArray[np.generic]]:
+        """The force on each wall particle at the end of the last step: ``id`` (n,) and
+        ``pressure``, ``viscous``, ``artificial`` (n, dim), wall particles in index order."""
     def diagnostics(self) -> dict[str, float | list[float]]:
         """Global sums: n_particles, mass, momentum (list of dim), kinetic_energy,
         internal_energy, total_energy, over fluid particles; ``domain_mass`` (the mass of

@@ -17,7 +17,7 @@ import math
 import time as wallclock
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from tqdm import tqdm
@@ -44,8 +44,15 @@ from throughflow.run_control import (
     comparable_case,
 )
 
+if TYPE_CHECKING:
+    from throughflow import _core
+    from throughflow.setups.base import InitialState
+
 # dt_max = inf in the case means "no cap"; the core takes a finite float.
 NO_DT_CAP = 1e300
+# Snapshot fields named with this prefix come from the core's per-wall-particle force
+# (``wall_force_id``, ``wall_force_pressure``, ``wall_force_viscous``, ``wall_force_artificial``).
+WALL_FORCE_PREFIX = "wall_force_"
 
 
 @dataclass
@@ -173,6 +180,22 @@ def _restored(out_dir: Path, case: Case) -> tuple[dict[str, Any], dict[str, Any]
     return core_state, runner_state, path
 
 
+def new_simulation(case: Case, initial: InitialState, threads: int | None) -> _core.Simulation:
+    """The core simulation of a case's initial state, with its wall-force gauge and mirror
+    points (what ``run`` starts from; the benchmarks build theirs with it too)."""
+    from throughflow import _core
+
+    settings = physics_settings(case)
+    settings["duct_area"] = initial.duct_area
+    sim = _core.Simulation(case.case.dimension, settings, initial.particles(), initial.domain,
+                           threads, initial.zones or None)
+    if initial.wall_force_gauge is not None:
+        sim.set_wall_force_gauge(initial.wall_force_gauge)
+    if initial.wall_mirror_offsets is not None:
+        sim.set_wall_mirror_offsets(np.ascontiguousarray(initial.wall_mirror_offsets, float))
+    return sim
+
+
 def run(
     case: Case | str | Path,
     out_dir: str | Path | None = None,
@@ -213,13 +236,7 @@ def run(
         sim = _core.Simulation.restore(dim, settings, resume[0], initial.domain,
                                        thread_count or None, initial.zones or None)
     else:
-        sim = _core.Simulation(dim, settings, initial.particles(), initial.domain,
-                               thread_count or None, initial.zones or None)
-        if initial.wall_force_gauge is not None:
-            sim.set_wall_force_gauge(initial.wall_force_gauge)
-        if initial.wall_mirror_offsets is not None:
-            sim.set_wall_mirror_offsets(
-                np.ascontiguousarray(initial.wall_mirror_offsets, float))
+        sim = new_simulation(case, initial, thread_count or None)
     sim.set_max_particles(case.run.max_particles)
     runner_state = resume[1] if resume is not None else {}
 
@@ -255,6 +272,10 @@ def run(
         core_diagnostics = sim.diagnostics()
         row = diagnostics_row(core_diagnostics, sim.time, sim.dt, sim.step_count, dim,
                               walls=has_walls)
+        if any(name.startswith(WALL_FORCE_PREFIX) for name in setup.snapshot_fields):
+            # the force on each wall particle (by id): the set-up's surface traction
+            arrays = {**arrays, **{WALL_FORCE_PREFIX + key: value
+                                   for key, value in sim.wall_particle_forces().items()}}
         fields = {name: arrays[name] for name in setup.snapshot_fields}
         add_to_result(row, core_diagnostics, fields)
         result.final, result.time = arrays, sim.time

@@ -103,18 +103,18 @@ def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
         out["separation_angle_deg"] = {"sph": angle, "reference": best["separation_angle_deg"],
                                        "error": error,
                                        "met": abs(error) <= TARGETS["separation_deg"]}
-    table = np.array(summary.get("cp_theta") or [], dtype=float).reshape(-1, 3)
-    if table.size:
-        cp_ref = np.interp(table[:, 0], ref["theta"], ref["cp"])
-        deviation = table[:, 1] - cp_ref
-        worst = int(np.argmax(np.abs(deviation)))
-        out["cp"] = {"max_abs_deviation": float(np.abs(deviation).max()),
-                     "at_theta": float(table[worst, 0]),
-                     "mean_abs_deviation": float(np.abs(deviation).mean()),
-                     "front_stagnation_sph": float(table[0, 1]),
-                     "front_stagnation_reference": float(cp_ref[0]),
-                     "rear_sph": float(table[-1, 1]), "rear_reference": float(cp_ref[-1]),
-                     "met": float(np.abs(deviation).max()) <= TARGETS["cp_abs"]}
+    shear_angle = summary.get("separation_angle_shear_deg")
+    if shear_angle is not None:
+        error = shear_angle - best["separation_angle_deg"]
+        out["separation_angle_shear_deg"] = {
+            "sph": shear_angle, "reference": best["separation_angle_deg"], "error": error,
+            "met": abs(error) <= TARGETS["separation_deg"]}
+    # cp by MLS interpolation of the fluid pressure (the issue's definition) and from the
+    # force on the wall particles (the traction, consistent with the pressure drag)
+    for key, name in (("cp_theta", "cp"), ("cp_theta_traction", "cp_traction")):
+        table = np.array(summary.get(key) or [], dtype=float).reshape(-1, 3)
+        if table.size:
+            out[name] = cp_deviation(table, ref)
     cl = summary.get("cl_mean")
     if cl is not None:
         out["cl_mean"] = {"sph": cl, "met": abs(cl) < TARGETS["cl_abs"]}
@@ -129,6 +129,23 @@ def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
     out["n_particles"] = summary.get("n_particles")
     out["failed"] = summary.get("failed")
     return out
+
+
+def cp_deviation(table: np.ndarray, ref: dict[str, Any]) -> dict[str, Any]:
+    """A [theta, cp_mean, cp_rms] table against the reference cp(theta); ``cd_pressure``
+    is its integral, -int cp cos(theta) d(theta) over both halves / 2."""
+    cp_ref = np.interp(table[:, 0], ref["theta"], ref["cp"])
+    deviation = table[:, 1] - cp_ref
+    worst = int(np.argmax(np.abs(deviation)))
+    t = np.radians(table[:, 0])
+    return {"max_abs_deviation": float(np.abs(deviation).max()),
+            "at_theta": float(table[worst, 0]),
+            "mean_abs_deviation": float(np.abs(deviation).mean()),
+            "front_stagnation_sph": float(table[0, 1]),
+            "front_stagnation_reference": float(cp_ref[0]),
+            "rear_sph": float(table[-1, 1]), "rear_reference": float(cp_ref[-1]),
+            "cd_pressure": float(np.trapezoid(table[:, 1] * np.cos(t), t)),
+            "met": float(np.abs(deviation).max()) <= TARGETS["cp_abs"]}
 
 
 @dataclass
@@ -148,6 +165,14 @@ def stored(path: Path) -> StoredRun:
                      boundaries=folder.case.get("setup", {}).get("boundaries", "?"),
                      final=dict(last.arrays) if last is not None else {},
                      time=float(last.time) if last is not None else math.nan)
+
+
+def kept_run(name: str, previous: dict[str, Any]) -> StoredRun:
+    """A case's cp tables from an earlier results.json (no force history, no snapshot)."""
+    summary = {key: (previous.get(key) or {}).get(name)
+               for key in ("cp_theta", "cp_theta_traction")}
+    boundaries = load_case(REPO / "cases" / f"{name}.toml").setup.boundaries
+    return StoredRun(summary=summary, boundaries=boundaries, final={}, time=math.nan)
 
 
 def from_result(result: RunResult) -> StoredRun:
@@ -179,14 +204,16 @@ def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> l
     fig.suptitle("Re = 40 cylinder: surface pressure (time mean, RMS error bars)")
     paths = [plots.save(fig, out_dir / "cp_theta.png")]
 
-    fig, axes = plots.new_figure(len(results), 1, width=9, height=2.8 * len(results))
-    for ax, (name, result) in zip(axes[:, 0], results.items(), strict=True):
-        draw_forces(ax, result.summary, "")
-        ax.axhline(ref["best"]["Cd"], color="k", lw=0.8, ls="--")
-        ax.set_title(name, fontsize=9)
-        ax.set_ylim(-0.5, 4.0)
-        ax.legend(fontsize=8)
-    paths.append(plots.save(fig, out_dir / "forces.png"))
+    with_forces = {name: r for name, r in results.items() if r.summary.get("cd_history")}
+    if with_forces:
+        fig, axes = plots.new_figure(len(with_forces), 1, width=9, height=2.8 * len(with_forces))
+        for ax, (name, result) in zip(axes[:, 0], with_forces.items(), strict=True):
+            draw_forces(ax, result.summary, "")
+            ax.axhline(ref["best"]["Cd"], color="k", lw=0.8, ls="--")
+            ax.set_title(name, fontsize=9)
+            ax.set_ylim(-0.5, 4.0)
+            ax.legend(fontsize=8)
+        paths.append(plots.save(fig, out_dir / "forces.png"))
 
     for name, file in ((CASES[1], "speed.png"), (SHIFTING, "speed_shifting.png")):
         if name not in results or not results[name].final:
@@ -212,6 +239,10 @@ def main() -> None:
                         help="an override for every run, e.g. --set time.end=40")
     parser.add_argument("--from-runs", type=Path, default=None,
                         help="re-analyse the run folders in this directory instead of running")
+    parser.add_argument("--keep-missing", action="store_true",
+                        help="with --from-runs: keep the figures (and cp tables) of the cases "
+                             "and resolution-study runs that have no folder there from the "
+                             "existing results.json")
     args = parser.parse_args()
     ref = reference()
     if args.from_runs is not None:
@@ -221,6 +252,13 @@ def main() -> None:
         results = {name: from_result(run_case(name, args.overrides, args.runs_dir))
                    for name in ALL_CASES}
     figures = {name: compare(r.summary, ref) for name, r in results.items()}
+    previous = {}
+    if args.keep_missing and (args.out_dir / "results.json").exists():
+        previous = json.loads((args.out_dir / "results.json").read_text())
+        for name in ALL_CASES:
+            if name not in results and name in previous.get("cases", {}):
+                figures[name] = previous["cases"][name]
+                results[name] = kept_run(name, previous)
     rms = [figures.get(n, {}).get("cp_rms_mean") for n in CASES]
     cut = rms[0] / rms[1] if all(v for v in rms) else None
     study = []
@@ -231,6 +269,10 @@ def main() -> None:
                     summary = stored(folder).summary
                     study.append({"case": name, "spacing_ratio": summary.get("dx"),
                                   **compare(summary, ref)})
+    found = {(row["case"], round(row["spacing_ratio"], 3)) for row in study}
+    study += [row for row in previous.get("resolution_study", [])
+              if (row["case"], round(row["spacing_ratio"], 3)) not in found]
+    study.sort(key=lambda row: (row["case"], -row["spacing_ratio"]))
     for spacing in args.spacing:
         name = args.study_case
         r = run_case(name, [*args.overrides, f"setup.spacing_ratio={spacing}"],
@@ -246,6 +288,8 @@ def main() -> None:
                                                    and cut >= TARGETS["rms_cut"]},
         "resolution_study": study,
         "cp_theta": {name: r.summary.get("cp_theta") for name, r in results.items()},
+        "cp_theta_traction": {name: r.summary.get("cp_theta_traction")
+                              for name, r in results.items()},
         "source": "run folders in " + str(args.from_runs) if args.from_runs else "runs",
         "plots": plot(results, ref, args.out_dir),
         "provenance": {"git": git_revision(REPO), "core": core_library(),

@@ -6,7 +6,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use throughflow_core::boundary::wall_force::{wall_force, WallForce};
+use throughflow_core::boundary::wall_force::{wall_force, wall_particle_forces, WallForce};
 use throughflow_core::correction::BonetLok;
 use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::physics::RateInputs;
@@ -52,7 +52,12 @@ fn disk(wall: usize, fluid: usize, pressure: impl Fn(f64, f64) -> f64) -> Partic
     p
 }
 
-fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) -> WallForce<2> {
+/// The total force and the force per wall particle on `particles` (at rest).
+fn forces_on(
+    particles: &Particles<2>,
+    correction: KernelCorrection,
+    gauge: f64,
+) -> (WallForce<2>, Vec<(u64, WallForce<2>)>) {
     let sbox = SearchBox::new([0.0, 0.0], [0.0, 0.0], [false, false]).unwrap();
     let radii: Vec<f64> = particles.h.iter().map(|h| 2.0 * h).collect();
     let neighbors = brute_force_neighbor_list(&sbox, &particles.x, &radii).unwrap();
@@ -67,19 +72,25 @@ fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) 
         &sbox,
         |i| kinds[i].has_rates(),
     );
-    wall_force(
-        &RateInputs {
-            particles,
-            neighbors: &neighbors,
-            sbox: &sbox,
-            settings: &settings,
-            correction: (correction == KernelCorrection::BonetLok).then_some(&bonet_lok),
-            duct: None,
-            wall_viscous_velocity: None,
-            factors: &ParticleFactors::of(particles),
-        },
-        gauge,
+    let factors = ParticleFactors::of(particles);
+    let inputs = RateInputs {
+        particles,
+        neighbors: &neighbors,
+        sbox: &sbox,
+        settings: &settings,
+        correction: (correction == KernelCorrection::BonetLok).then_some(&bonet_lok),
+        duct: None,
+        wall_viscous_velocity: None,
+        factors: &factors,
+    };
+    (
+        wall_force(&inputs, gauge),
+        wall_particle_forces(&inputs, gauge),
     )
+}
+
+fn force_on(particles: &Particles<2>, correction: KernelCorrection, gauge: f64) -> WallForce<2> {
+    forces_on(particles, correction, gauge).0
 }
 
 #[test]
@@ -164,5 +175,53 @@ fn the_gauge_removes_the_uniform_part_on_an_irregular_layout() {
         (f.pressure[0] - exact).abs() < 0.005 * exact.abs(),
         "{} against {exact}",
         f.pressure[0]
+    );
+}
+
+#[test]
+fn the_wall_particle_forces_add_up_to_the_total_and_give_the_local_traction() {
+    // p = p0 + G x measured from p0: the traction on the surface is -G x n per unit length.
+    let gradient = 0.3;
+    let mut particles = disk(4, 8, |x, _| 2.0 + gradient * x);
+    for i in 0..particles.len() {
+        if particles.kind[i] == ParticleKind::Fluid {
+            particles.v[i] = [0.1, 0.0];
+        }
+    }
+    let (total, per_particle) = forces_on(&particles, KernelCorrection::BonetLok, 2.0);
+    let walls = particles
+        .kind
+        .iter()
+        .filter(|k| **k == ParticleKind::Wall)
+        .count();
+    assert_eq!(per_particle.len(), walls);
+    let mut sum = WallForce::default();
+    for (_, f) in &per_particle {
+        sum.add_scaled(f, 1.0);
+    }
+    for k in 0..2 {
+        for (a, b) in [
+            (sum.pressure[k], total.pressure[k]),
+            (sum.viscous[k], total.viscous[k]),
+        ] {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} against {b}");
+        }
+    }
+    // The x force on the half facing +x: -int G R cos(phi) cos(phi) R dphi over it,
+    // -pi G R^2 / 2. (Each particle's force points along its pairs, so it is the traction
+    // spread over about h / R in angle: projected on each particle's own normal, the
+    // normal force on that half comes out 5% low here, -0.1426 against -0.15.)
+    let position: std::collections::HashMap<u64, [f64; 2]> = (0..particles.len())
+        .map(|i| (particles.id[i], particles.x[i]))
+        .collect();
+    let along_x: f64 = per_particle
+        .iter()
+        .filter(|(id, _)| position[id][0] > 0.0)
+        .map(|(_, f)| f.pressure[0])
+        .sum();
+    let exact = -0.5 * PI * gradient * RADIUS * RADIUS;
+    assert!(
+        (along_x - exact).abs() < 0.005 * exact.abs(),
+        "x force on the +x half {along_x} against {exact}"
     );
 }

@@ -7,7 +7,7 @@ use throughflow_core::diagnostics::global_sums;
 use throughflow_core::{SearchBox, SimError, Simulation};
 
 use crate::checkpoint::{state_from_dict, state_to_dict};
-use crate::convert::{particles_from_dict, particles_to_dict};
+use crate::convert::{particles_from_dict, particles_to_dict, vectors_to_numpy};
 use crate::settings::physics_settings;
 use crate::zones::zones_from_list;
 use crate::SimulationError;
@@ -292,6 +292,25 @@ impl PySimulation {
                 let area: Vec<f64> = s.particles().x.iter().map(|x| duct.at(x[0]).0).collect();
                 d.set_item("area", numpy::PyArray1::from_vec(py, area))?;
             }
+            Ok(d)
+        })
+    }
+
+    /// The force on each wall particle at the end of the last step (boundary/wall_force.rs):
+    /// {"id": (n,), "pressure": (n, D), "viscous": (n, D), "artificial": (n, D)}, wall
+    /// particles in index order; empty arrays before the first step.
+    fn wall_particle_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        dispatch!(&self.sim, s => {
+            let forces = s.wall_particle_forces();
+            let d = PyDict::new(py);
+            let ids: Vec<u64> = forces.iter().map(|(id, _)| *id).collect();
+            d.set_item("id", numpy::PyArray1::from_vec(py, ids))?;
+            let pressure: Vec<_> = forces.iter().map(|(_, f)| f.pressure).collect();
+            let viscous: Vec<_> = forces.iter().map(|(_, f)| f.viscous).collect();
+            let artificial: Vec<_> = forces.iter().map(|(_, f)| f.artificial).collect();
+            d.set_item("pressure", vectors_to_numpy(py, &pressure)?)?;
+            d.set_item("viscous", vectors_to_numpy(py, &viscous)?)?;
+            d.set_item("artificial", vectors_to_numpy(py, &artificial)?)?;
             Ok(d)
         })
     }

@@ -122,6 +122,40 @@ def tangent_directions(theta_deg: Sequence[float] | FloatArray, upper: bool = Tr
     return np.column_stack([np.sin(t), sign * np.cos(t)])
 
 
+def surface_traction(positions: FloatArray, forces: FloatArray, theta_deg: FloatArray,
+                     width_deg: float, radius: float) -> tuple[FloatArray, FloatArray]:
+    """The force per unit length of surface at ``theta`` (degrees from the front), both
+    halves folded together, from the forces on the body's particles: (normal, tangential)
+    components, normal outward, tangential along the attached flow (``tangent_directions``).
+
+    Each particle's force, projected on its own normal and tangent, is spread over theta
+    by a tent of half-width ``width_deg`` (the outer ring's angular spacing interpolates
+    the particles linearly), folded at 0 and 180 degrees, so the integral of the normal
+    part over the surface is the sum of the particles' normal projections. The pair
+    forces point along the pairs, so this is the traction spread over about h / R in
+    angle (boundary/wall_force.rs)."""
+    x = np.asarray(positions, dtype=float)
+    f = np.asarray(forces, dtype=float)
+    r = np.hypot(x[:, 0], x[:, 1])
+    normal = x / r[:, None]
+    theta_w = np.degrees(np.arctan2(np.abs(x[:, 1]), -x[:, 0]))
+    t = np.radians(theta_w)
+    tangent = np.column_stack([np.sin(t), np.where(x[:, 1] >= 0.0, 1.0, -1.0) * np.cos(t)])
+    f_n = np.einsum("ij,ij->i", f, normal)
+    f_t = np.einsum("ij,ij->i", f, tangent)
+    theta = np.asarray(theta_deg, dtype=float)[:, None]
+
+    def tent(d: FloatArray) -> FloatArray:
+        return np.maximum(0.0, 1.0 - np.abs(d) / width_deg) / np.radians(width_deg)
+
+    direct = tent(theta - theta_w)
+    images = tent(theta + theta_w) + tent(theta - (360.0 - theta_w))
+    per_length = 1.0 / (2.0 * radius)  # two halves, R dtheta of arc each
+    # Folded at the stagnation points the normal force is even in theta, the tangential odd
+    # (the tangent turns over there).
+    return (per_length * ((direct + images) @ f_n), per_length * ((direct - images) @ f_t))
+
+
 def pressure_coefficient(p: FloatArray, p_inf: float, rho_inf: float, u_inf: float) -> FloatArray:
     return (np.asarray(p) - p_inf) / (0.5 * rho_inf * u_inf**2)
 
@@ -147,9 +181,10 @@ def recirculation_length(x: FloatArray, u: FloatArray, radius: float) -> float |
 
 
 def separation_angle(theta_deg: FloatArray, u_tangential: FloatArray) -> float | None:
-    """The separation angle in degrees from the REAR stagnation point: the last theta (from
-    the front) where the near-wall tangential velocity turns from the attached direction
-    (positive) to reversed (negative), linearly interpolated; None when it never does."""
+    """The separation angle in degrees from the REAR stagnation point: the first theta (from
+    the front) where ``u_tangential`` (the near-wall tangential velocity, or the wall shear)
+    turns from the attached direction (positive) to reversed (negative), linearly
+    interpolated; None when it never does."""
     theta, ut = np.asarray(theta_deg, dtype=float), np.asarray(u_tangential, dtype=float)
     ok = np.isfinite(ut)
     theta, ut = theta[ok], ut[ok]

@@ -125,7 +125,9 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
         at_near = [np.einsum("ij,ij->i", interpolate(s, values)[:, 1:], tg)
                    for s, tg in zip(near, tangents, strict=True)]
         at_face = (x[:, 0] >= face) & (x[:, 0] < face + h)
+        traction = _traction(snap, theta, R, lattice_spacing(params))
         out.append({
+            **traction,
             "t": t / unit,
             "p_surface": 0.5 * (at_surface[0] + at_surface[1]),
             "p_upper": at_surface[0], "p_lower": at_surface[1],
@@ -134,6 +136,25 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
             "p_face": float(p[at_face].mean()) if at_face.any() else math.nan,
         })
     return out
+
+
+def _traction(snap: dict[str, np.ndarray], theta: np.ndarray, radius: float,
+              dx: float) -> dict[str, np.ndarray]:
+    """The surface traction from the force on each wall particle (boundary/wall_force.rs):
+    ``p_traction`` (p - p_ref from the normal pressure force per unit length) and
+    ``shear`` (the tangential viscous force per unit length); {} when the output has no
+    per-particle forces (a run of an older version, or the first output)."""
+    ids = snap.get("wall_force_id")
+    if ids is None or len(ids) == 0:
+        return {}
+    order = np.argsort(snap["id"])
+    where = order[np.searchsorted(snap["id"], ids, sorter=order)]
+    x = snap["x"][where][:, :2]
+    width = math.degrees(dx / (radius - 0.5 * dx))  # the outer wall ring's spacing
+    normal, _ = measures.surface_traction(x, snap["wall_force_pressure"], theta, width, radius)
+    viscous = snap["wall_force_viscous"] + snap["wall_force_artificial"]
+    _, shear = measures.surface_traction(x, viscous, theta, width, radius)
+    return {"p_traction": -normal, "shear": shear}
 
 
 def inside_body(result: RunResult) -> tuple[int, int, float]:
@@ -255,6 +276,8 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
     length = measures.recirculation_length(line_x, u_line, R)
     u_t = np.nanmean([s["u_tangential"] for s in samples], axis=0)
     separation = measures.separation_angle(theta, u_t)
+    traction = _traction_figures([s for s in samples if "p_traction" in s], theta,
+                                 p_inf, ref)
     upper = np.array([s["p_upper"] for s in samples]).mean(axis=0)
     lower = np.array([s["p_lower"] for s in samples]).mean(axis=0)
     return {
@@ -266,5 +289,26 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
         "recirculation_length": None if length is None else length / case.setup.diameter,
         "separation_angle_deg": separation,
         "n_average_samples": len(samples),
+        **traction,
         "centreline_u": np.column_stack([line_x, u_line]).tolist()[:: 4],
+    }
+
+
+def _traction_figures(samples: list[dict[str, Any]], theta: np.ndarray, p_inf: float,
+                      ref: dict[str, float]) -> dict[str, Any]:
+    """cp(theta) and the separation angle from the force on the wall particles:
+    ``cp_theta_traction`` ([theta, cp_mean, cp_rms] every 5 degrees) with p_inf as for
+    ``cp_theta``, and ``separation_angle_shear_deg`` where the mean wall shear changes
+    sign (the reference's definition)."""
+    if not samples:
+        return {"cp_theta_traction": [], "separation_angle_shear_deg": None}
+    q = 0.5 * ref["rho"] * ref["u"] ** 2
+    cp = np.array([(s["p_traction"] + ref["p"] - p_inf) / q for s in samples])
+    cp_mean, cp_rms = cp.mean(axis=0), cp.std(axis=0)
+    every = round(REPORT_STEP / THETA_STEP)
+    shear = np.mean([s["shear"] for s in samples], axis=0)
+    return {
+        "cp_theta_traction": [[float(theta[k]), float(cp_mean[k]), float(cp_rms[k])]
+                              for k in range(0, len(theta), every)],
+        "separation_angle_shear_deg": measures.separation_angle(theta, shear),
     }

@@ -19,10 +19,17 @@ if TYPE_CHECKING:
     from throughflow.runner import RunResult
 
 
-def draw_cp(ax: Axes, summary: dict[str, Any], label: str, **style: Any) -> None:
+def draw_cp(ax: Axes, summary: dict[str, Any], label: str, traction: bool = True,
+            **style: Any) -> None:
+    """cp(theta) by MLS with RMS error bars and, with ``traction``, a dashed line of the
+    same colour for cp from the force on the wall particles."""
     table = np.array(summary.get("cp_theta") or [], dtype=float).reshape(-1, 3)
     if table.size:
         ax.errorbar(table[:, 0], table[:, 1], yerr=table[:, 2], capsize=2, label=label, **style)
+    table = np.array(summary.get("cp_theta_traction") or [], dtype=float).reshape(-1, 3)
+    if traction and table.size:
+        ax.plot(table[:, 0], table[:, 1], ls="--", lw=1.0, color=style.get("color"),
+                label=f"{label}: from the wall force")
     ax.set_xlabel("theta from the front stagnation point (deg)")
     ax.set_ylabel("cp")
     ax.set_xlim(0, 180)

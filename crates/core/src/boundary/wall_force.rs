@@ -24,6 +24,7 @@
 
 use rayon::prelude::*;
 
+use crate::correction::bonet_lok::Correction;
 use crate::particles::ParticleKind;
 use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::rates::{pair_terms, RateInputs};
@@ -79,20 +80,8 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
             let correction = inputs.correction.map(|c| c.at(a));
             for &b in inputs.neighbors.neighbors(a) {
                 let b = b as usize;
-                if p.kind[b] != ParticleKind::Wall {
-                    continue;
-                }
-                let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
-                let pair = pair_terms(inputs, a, b, &geometry, correction.as_ref());
-                let mass = p.m[a] * p.m[b];
-                let gauged = pair.pressure
-                    - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
-                for k in 0..D {
-                    let g = mass * pair.grad[k];
-                    // The contact force's reaction counts as pressure (a contact pressure).
-                    force.pressure[k] += gauged * g - p.m[a] * pair.wall_contact * pair.dx[k];
-                    force.viscous[k] += pair.viscous * g;
-                    force.artificial[k] += pair.artificial * g;
+                if p.kind[b] == ParticleKind::Wall {
+                    force.add_scaled(&pair_force(inputs, a, b, correction.as_ref(), gauge), 1.0);
                 }
             }
             force
@@ -103,4 +92,58 @@ pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> Wal
         total.add_scaled(f, 1.0);
     }
     total
+}
+
+/// The force on each wall particle (by particle id, in index order), the same pair terms
+/// as `wall_force` gathered per wall particle instead of per fluid particle: summed over
+/// the walls it is the total (to round-off). Binned along a body's surface it is the
+/// traction there: the pressure part gives the surface pressure and the viscous part the
+/// wall shear, both consistent with the body's drag by construction.
+pub fn wall_particle_forces<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    gauge: f64,
+) -> Vec<(u64, WallForce<D>)> {
+    let p = inputs.particles;
+    (0..p.len())
+        .into_par_iter()
+        .filter(|&b| p.kind[b] == ParticleKind::Wall)
+        .map(|b| {
+            let mut force = WallForce::default();
+            for &a in inputs.neighbors.neighbors(b) {
+                let a = a as usize;
+                if p.kind[a].has_rates() {
+                    let correction = inputs.correction.map(|c| c.at(a));
+                    force.add_scaled(&pair_force(inputs, a, b, correction.as_ref(), gauge), 1.0);
+                }
+            }
+            (p.id[b], force)
+        })
+        .collect()
+}
+
+/// The force on wall particle b from fluid (or zone) particle a: the reaction to the pair
+/// terms of a's momentum equation, its pressure part measured from `gauge`.
+#[inline]
+fn pair_force<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    a: usize,
+    b: usize,
+    correction: Option<&Correction<D>>,
+    gauge: f64,
+) -> WallForce<D> {
+    let p = inputs.particles;
+    let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
+    let pair = pair_terms(inputs, a, b, &geometry, correction);
+    let mass = p.m[a] * p.m[b];
+    let gauged =
+        pair.pressure - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
+    let mut force = WallForce::default();
+    for k in 0..D {
+        let g = mass * pair.grad[k];
+        // The contact force's reaction counts as pressure (a contact pressure).
+        force.pressure[k] = gauged * g - p.m[a] * pair.wall_contact * pair.dx[k];
+        force.viscous[k] = pair.viscous * g;
+        force.artificial[k] = pair.artificial * g;
+    }
+    force
 }

@@ -10,9 +10,10 @@
 //! The term is a numerical diffusion of O(delta h c dx^2 / h^2) that vanishes for linear
 //! density fields, conserves mass exactly (masses never change), and is switched on with
 //! `[physics.density_diffusion]`. Wall particles take part as neighbours (their density
-//! follows the fluid's by their own continuity, boundary/wall.rs), so a fluid particle next
-//! to a wall has a full support; without them the one-sided sum would turn a density
-//! gradient normal to the wall into a spurious source. Walls themselves get no diffusion.
+//! is their kernel sum scaled to the initial layout's, boundary/wall.rs, so it rises with
+//! the fluid's compression next to them), so a fluid particle next to a wall has a full
+//! support; without them the one-sided sum would turn a density gradient normal to the
+//! wall into a spurious source. Walls themselves get no diffusion.
 
 use crate::settings::DensityDiffusion;
 

@@ -153,6 +153,7 @@ impl<const D: usize> Simulation<D> {
             wall_viscous_velocity: Vec::new(),
             wall_force_gauge: state.wall_force_gauge,
             wall_force: state.wall_force,
+            wall_particle_forces: Vec::new(),
             wall_impulse: state.wall_impulse,
             zone_velocity: state.zone_velocity,
             membership: state.membership,

@@ -22,7 +22,7 @@ use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 use crate::boundary::conditions::Condition;
 use crate::boundary::lifecycle::{self, Membership};
 use crate::boundary::wall::{wall_kernel_sums, wall_states};
-use crate::boundary::wall_force::{wall_force, WallForce};
+use crate::boundary::wall_force::{wall_force, wall_particle_forces, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
 
 use crate::correction::BonetLok;
@@ -69,6 +69,9 @@ pub struct Simulation<const D: usize> {
     wall_force_gauge: f64,
     /// The force on the walls from the last rates evaluation.
     wall_force: WallForce<D>,
+    /// The same per wall particle, by id (the surface traction; not checkpointed: the
+    /// first step after a restart recomputes it).
+    wall_particle_forces: Vec<(u64, WallForce<D>)>,
     /// Its time integral since the start (each step adds dt times the force at its end), so
     /// that the mean force over any interval between two outputs counts every step.
     wall_impulse: WallForce<D>,
@@ -146,6 +149,7 @@ impl<const D: usize> Simulation<D> {
             wall_viscous_velocity: Vec::new(),
             wall_force_gauge: 0.0,
             wall_force: WallForce::default(),
+            wall_particle_forces: Vec::new(),
             wall_impulse: WallForce::default(),
             zone_velocity: vec![[0.0; D]; zones.len()],
             zones,
@@ -205,6 +209,11 @@ impl<const D: usize> Simulation<D> {
     /// end state of the last step; zero without walls). See `boundary::wall_force`.
     pub fn wall_force(&self) -> WallForce<D> {
         self.wall_force
+    }
+    /// `wall_force` per wall particle, (id, force) in index order, at the same evaluation;
+    /// empty before the first step (and the first after a restart).
+    pub fn wall_particle_forces(&self) -> &[(u64, WallForce<D>)] {
+        &self.wall_particle_forces
     }
     /// Measure the wall force's pressure part from `gauge` (the free-stream pressure of a
     /// body in a stream) from the next evaluation on; 0 (the default) is the absolute.
@@ -447,6 +456,7 @@ impl<const D: usize> Simulation<D> {
         };
         if self.has_walls && last {
             self.wall_force = wall_force(&inputs, self.wall_force_gauge);
+            self.wall_particle_forces = wall_particle_forces(&inputs, self.wall_force_gauge);
         }
         rates
     }

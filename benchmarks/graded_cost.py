@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""The cost of the graded Re = 100 cylinder against its uniform twin (issue 6).
+
+Each case (``cases/cylinder_re100_graded.toml`` and ``cases/cylinder_re100_uniform.toml``, or
+the pair given) is built and stepped ``--steps`` steps after a warm-up, in its own process,
+the two alternating over ``--repeat`` repeats; the report is wall seconds per unit of
+simulated time (D/U) from the fastest repeat, which is what a run of a given length costs:
+particles x steps per D/U / particle-steps per second. The graded case's time step is set
+by its finest particles, the same as the uniform one's, so the ratio is mostly the ratio of
+particle counts, but every cost (neighbours, zones, walls) is in it.
+
+    python benchmarks/graded_cost.py --steps 100 --json benchmarks/results_graded_cost.json
+    python benchmarks/graded_cost.py --steps 2 --repeat 1   # a smoke run
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ("cylinder_re100_graded", "cylinder_re100_uniform")
+WARMUP_STEPS = 5
+
+
+def worker(name: str, steps: int, threads: int) -> dict:
+    from throughflow.case import load_case
+    from throughflow.runner import new_simulation
+
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    sim = new_simulation(case, case.setup_spec.make_initial(case), threads)
+    sim.advance(1e300, WARMUP_STEPS)
+    t0, start = sim.time, time.perf_counter()
+    sim.advance(1e300, steps)
+    seconds = time.perf_counter() - start
+    simulated = sim.time - t0  # D = U = 1: in D/U
+    n = sim.n_particles
+    return {"case": name, "threads": threads, "n": n, "steps": steps, "seconds": seconds,
+            "dt": simulated / steps, "particle_steps_per_second": n * steps / seconds,
+            "seconds_per_unit_time": seconds / simulated}
+
+
+def run_worker(name: str, steps: int, threads: int) -> dict:
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", name, str(steps),
+           str(threads)]
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise SystemExit(f"worker for {name} failed:\n{done.stderr}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
+        print(json.dumps(worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))))
+        return
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", nargs=2, default=list(CASES), metavar=("GRADED", "UNIFORM"))
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--json", type=Path, default=None)
+    args = parser.parse_args()
+    best: dict[str, dict] = {}
+    for _ in range(args.repeat):
+        for name in args.cases:
+            r = run_worker(name, args.steps, args.threads)
+            print(f"  {name}: {r['n']} particles, {r['particle_steps_per_second']:.3e} "
+                  f"particle-steps/s, {r['seconds_per_unit_time']:.1f} s per D/U", flush=True)
+            if name not in best or r["seconds"] < best[name]["seconds"]:
+                best[name] = r
+    graded, uniform = (best[name] for name in args.cases)
+    ratio = graded["seconds_per_unit_time"] / uniform["seconds_per_unit_time"]
+    print(f"graded / uniform cost per D/U: {ratio:.3f} (particles {graded['n']} / "
+          f"{uniform['n']} = {graded['n'] / uniform['n']:.3f}; dt {graded['dt']:.3g} / "
+          f"{uniform['dt']:.3g})")
+    if args.json:
+        args.json.write_text(json.dumps({"runs": list(best.values()), "cost_ratio": ratio},
+                                        indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
