@@ -111,6 +111,10 @@ def test_recirculation_length_and_separation_angle() -> None:
     assert measures.recirculation_length(x, u, 0.5) == pytest.approx(2.08, abs=1e-3)
     assert measures.recirculation_length(x, np.ones_like(x), 0.5) == 0.0
     assert measures.recirculation_length(x, -np.ones_like(x), 0.5) is None
+    # the surface's own (no-slip) sample a little above zero is not the end of the bubble
+    noisy = u.copy()
+    noisy[0] = 0.009
+    assert measures.recirculation_length(x, noisy, 0.5) == pytest.approx(2.08, abs=1e-3)
     theta = np.arange(0.0, 181.0)
     ut = np.cos(np.radians(theta) * 90.0 / 126.3)  # turns negative at 126.3 deg from the front
     assert measures.separation_angle(theta, ut) == pytest.approx(53.7, abs=0.05)

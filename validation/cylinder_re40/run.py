@@ -167,6 +167,36 @@ def stored(path: Path) -> StoredRun:
                      time=float(last.time) if last is not None else math.nan)
 
 
+def cp_tables(summary: dict[str, Any]) -> dict[str, Any]:
+    return {key: summary.get(key) for key in ("cp_theta", "cp_theta_traction")}
+
+
+def plot_study(study: list[dict[str, Any]], ref: dict[str, Any], out_dir: Path) -> list[str]:
+    """cp(theta) of the resolution study's runs that hold their cp tables: MLS (markers)
+    and from the wall force (lines)."""
+    rows = [row for row in study if row.get("cp_theta")]
+    if not rows:
+        return []
+    fig, axes = plots.new_figure(1, 1, width=8, height=5)
+    ax = axes[0, 0]
+    ax.plot(ref["theta"], ref["cp"], "k-", lw=1.5, label="finite volume (OpenFOAM)")
+    for k, row in enumerate(rows):
+        color = f"C{k}"
+        label = f"{row['case']}, dx = {row['spacing_ratio']:.3g} D"
+        table = np.array(row["cp_theta"], dtype=float)
+        ax.plot(table[:, 0], table[:, 1], "o", ms=3, color=color, label=f"{label}: MLS")
+        if row.get("cp_theta_traction"):
+            table = np.array(row["cp_theta_traction"], dtype=float)
+            ax.plot(table[:, 0], table[:, 1], "-", color=color, label=f"{label}: wall force")
+    ax.set_xlabel("theta from the front stagnation point (deg)")
+    ax.set_ylabel("cp")
+    ax.set_xlim(0, 180)
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=8)
+    fig.suptitle("Re = 40 cylinder, resolution study: surface pressure (time mean)")
+    return [str(plots.save(fig, out_dir / "cp_theta_resolution.png"))]
+
+
 def kept_run(name: str, previous: dict[str, Any]) -> StoredRun:
     """A case's cp tables from an earlier results.json (no force history, no snapshot)."""
     summary = {key: (previous.get(key) or {}).get(name)
@@ -268,7 +298,7 @@ def main() -> None:
                 if (folder / "summary.json").exists():
                     summary = stored(folder).summary
                     study.append({"case": name, "spacing_ratio": summary.get("dx"),
-                                  **compare(summary, ref)})
+                                  **compare(summary, ref), **cp_tables(summary)})
     found = {(row["case"], round(row["spacing_ratio"], 3)) for row in study}
     study += [row for row in previous.get("resolution_study", [])
               if (row["case"], round(row["spacing_ratio"], 3)) not in found]
@@ -277,7 +307,8 @@ def main() -> None:
         name = args.study_case
         r = run_case(name, [*args.overrides, f"setup.spacing_ratio={spacing}"],
                      args.runs_dir, f"{name}_dx{spacing:g}")
-        study.append({"case": name, "spacing_ratio": spacing, **compare(r.summary, ref)})
+        study.append({"case": name, "spacing_ratio": spacing, **compare(r.summary, ref),
+                      **cp_tables(r.summary)})
     out = {
         "what": "Re = 40 cylinder, M = 0.1, periodic width 8 D, against OpenFOAM of the same "
                 "geometry (reference/cylinder_re40_w8)",
@@ -291,7 +322,7 @@ def main() -> None:
         "cp_theta_traction": {name: r.summary.get("cp_theta_traction")
                               for name, r in results.items()},
         "source": "run folders in " + str(args.from_runs) if args.from_runs else "runs",
-        "plots": plot(results, ref, args.out_dir),
+        "plots": plot(results, ref, args.out_dir) + plot_study(study, ref, args.out_dir),
         "provenance": {"git": git_revision(REPO), "core": core_library(),
                        "version": throughflow.__version__, "python": platform.python_version(),
                        "machine": platform.machine(), "overrides": args.overrides,

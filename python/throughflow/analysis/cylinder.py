@@ -161,21 +161,24 @@ def pressure_coefficient(p: FloatArray, p_inf: float, rho_inf: float, u_inf: flo
 
 
 def recirculation_length(x: FloatArray, u: FloatArray, radius: float) -> float | None:
-    """Distance (in the units of x) from the rear of the body (x = radius) to the first
-    point behind it where the centreline velocity ``u(x)`` turns from negative to positive,
-    by linear interpolation between samples; 0 when there is no reversed flow right behind
-    the body, None when the flow is still reversed at the last sample."""
+    """Distance (in the units of x) from the rear of the body (x = radius) to the point
+    behind it where the centreline velocity ``u(x)`` turns from negative (the first
+    reversed sample) back to positive, by linear interpolation between samples; 0 when no
+    sample is reversed, None when the flow is still reversed at the last sample."""
     x, u = np.asarray(x, dtype=float), np.asarray(u, dtype=float)
-    behind = (x > radius) & np.isfinite(u)
+    behind = (x >= radius) & np.isfinite(u)
     x, u = x[behind], u[behind]
     if x.size == 0:
         return None
-    if u[0] >= 0.0:
+    # The reversed flow starts at the first negative sample: the no-slip value at the
+    # surface itself (zero but for noise) is not the end of a bubble.
+    negative = np.flatnonzero(u < 0.0)
+    if negative.size == 0:
         return 0.0
-    positive = np.flatnonzero(u >= 0.0)
+    positive = np.flatnonzero(u[negative[0]:] >= 0.0)
     if positive.size == 0:
         return None
-    k = positive[0]
+    k = negative[0] + positive[0]
     x0 = x[k - 1] + (x[k] - x[k - 1]) * (-u[k - 1]) / (u[k] - u[k - 1])
     return float(x0 - radius)
 
