@@ -265,11 +265,8 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
     p_inf = float(np.nanmean([s["p_face"] for s in samples]))
     cp = np.array([measures.pressure_coefficient(s["p_surface"], p_inf, ref["rho"], ref["u"])
                    for s in samples])
-    cp_mean, cp_rms = cp.mean(axis=0), cp.std(axis=0)
     theta = np.arange(0.0, 180.0 + 1e-9, THETA_STEP)
-    every = round(REPORT_STEP / THETA_STEP)
-    table = [[float(theta[k]), float(cp_mean[k]), float(cp_rms[k])]
-             for k in range(0, len(theta), every)]
+    table = _cp_table(theta, cp)
     u_line = np.nanmean([s["u_centreline"] for s in samples], axis=0)
     line_x = np.arange(R, R + CENTRELINE_LENGTH * case.setup.diameter,
                        0.25 * lattice_spacing(case.setup))
@@ -302,13 +299,17 @@ def _traction_figures(samples: list[dict[str, Any]], theta: np.ndarray, p_inf: f
     sign (the reference's definition)."""
     if not samples:
         return {"cp_theta_traction": [], "separation_angle_shear_deg": None}
-    q = 0.5 * ref["rho"] * ref["u"] ** 2
-    cp = np.array([(s["p_traction"] + ref["p"] - p_inf) / q for s in samples])
+    cp = np.array([measures.pressure_coefficient(s["p_traction"] + ref["p"], p_inf,
+                                                 ref["rho"], ref["u"]) for s in samples])
+    shear = np.mean([s["shear"] for s in samples], axis=0)
+    return {"cp_theta_traction": _cp_table(theta, cp),
+            "separation_angle_shear_deg": measures.separation_angle(theta, shear)}
+
+
+def _cp_table(theta: np.ndarray, cp: np.ndarray) -> list[list[float]]:
+    """[theta, time mean, RMS deviation] every REPORT_STEP degrees of cp samples (outputs x
+    theta)."""
     cp_mean, cp_rms = cp.mean(axis=0), cp.std(axis=0)
     every = round(REPORT_STEP / THETA_STEP)
-    shear = np.mean([s["shear"] for s in samples], axis=0)
-    return {
-        "cp_theta_traction": [[float(theta[k]), float(cp_mean[k]), float(cp_rms[k])]
-                              for k in range(0, len(theta), every)],
-        "separation_angle_shear_deg": measures.separation_angle(theta, shear),
-    }
+    return [[float(theta[k]), float(cp_mean[k]), float(cp_rms[k])]
+            for k in range(0, len(theta), every)]

@@ -19,8 +19,10 @@
 //! which is the force the paper's momentum balance puts on the body. Zone particles take
 //! part as the fluid does (a body inside a zone is allowed, though unusual).
 //!
-//! Summed per particle in parallel and then over particles in index order, so the force is
-//! bitwise the same for any thread count.
+//! Gathered per wall particle in parallel (each wall particle sums over its fluid and zone
+//! neighbours: the per-particle forces are the surface traction, and only the wall
+//! particles' lists are read) and then summed over the walls in index order, so the force
+//! is bitwise the same for any thread count.
 
 use rayon::prelude::*;
 
@@ -69,34 +71,20 @@ impl<const D: usize> WallForce<D> {
 /// The force on the walls from the pair terms of the current state and neighbour lists,
 /// with the pressure measured from `gauge` (see the module notes; 0 for the absolute).
 pub fn wall_force<const D: usize>(inputs: &RateInputs<'_, D>, gauge: f64) -> WallForce<D> {
-    let p = inputs.particles;
-    let per_particle: Vec<WallForce<D>> = (0..p.len())
-        .into_par_iter()
-        .map(|a| {
-            let mut force = WallForce::default();
-            if !p.kind[a].has_rates() {
-                return force;
-            }
-            let correction = inputs.correction.map(|c| c.at(a));
-            for &b in inputs.neighbors.neighbors(a) {
-                let b = b as usize;
-                if p.kind[b] == ParticleKind::Wall {
-                    force.add_scaled(&pair_force(inputs, a, b, correction.as_ref(), gauge), 1.0);
-                }
-            }
-            force
-        })
-        .collect();
+    total_force(&wall_particle_forces(inputs, gauge))
+}
+
+/// The sum of per-wall-particle forces, in their (index) order.
+pub fn total_force<const D: usize>(forces: &[(u64, WallForce<D>)]) -> WallForce<D> {
     let mut total = WallForce::default();
-    for f in &per_particle {
+    for (_, f) in forces {
         total.add_scaled(f, 1.0);
     }
     total
 }
 
-/// The force on each wall particle (by particle id, in index order), the same pair terms
-/// as `wall_force` gathered per wall particle instead of per fluid particle: summed over
-/// the walls it is the total (to round-off). Binned along a body's surface it is the
+/// The force on each wall particle (by particle id, in index order): summed over the walls
+/// (`total_force`) it is the body's force. Binned along a body's surface it is the
 /// traction there: the pressure part gives the surface pressure and the viscous part the
 /// wall shear, both consistent with the body's drag by construction.
 pub fn wall_particle_forces<const D: usize>(

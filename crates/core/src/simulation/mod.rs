@@ -22,7 +22,7 @@ use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 use crate::boundary::conditions::Condition;
 use crate::boundary::lifecycle::{self, Membership};
 use crate::boundary::wall::{wall_kernel_sums, wall_states};
-use crate::boundary::wall_force::{wall_force, wall_particle_forces, WallForce};
+use crate::boundary::wall_force::{total_force, wall_particle_forces, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
 
 use crate::correction::BonetLok;
@@ -69,7 +69,7 @@ pub struct Simulation<const D: usize> {
     wall_force_gauge: f64,
     /// The force on the walls from the last rates evaluation.
     wall_force: WallForce<D>,
-    /// The same per wall particle, by id (the surface traction; not checkpointed: the
+    /// Each wall particle's share of it, by id (the surface traction; not checkpointed: the
     /// first step after a restart recomputes it).
     wall_particle_forces: Vec<(u64, WallForce<D>)>,
     /// Its time integral since the start (each step adds dt times the force at its end), so
@@ -455,8 +455,8 @@ impl<const D: usize> Simulation<D> {
             }
         };
         if self.has_walls && last {
-            self.wall_force = wall_force(&inputs, self.wall_force_gauge);
             self.wall_particle_forces = wall_particle_forces(&inputs, self.wall_force_gauge);
+            self.wall_force = total_force(&self.wall_particle_forces);
         }
         rates
     }
