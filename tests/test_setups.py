@@ -158,6 +158,10 @@ SHORT = {"sod": ["time.end=0.02", "time.output_interval=0.01", "setup.n_left=80"
                          "cylinder_re100_graded_shifting")}}
 
 
+PASSES = ["reorder", "integrate", "neighbor_search", "zone_conditions", "wall_states", "rates",
+          "wall_force", "particle_shifting", "life_cycle", "checks_and_time_step"]
+
+
 @pytest.mark.parametrize("path", CASE_FILES, ids=[p.stem for p in CASE_FILES])
 def test_every_case_runs_for_a_short_time(path: Path, tmp_path: Path) -> None:
     case = load_case(path, SHORT[path.stem])
@@ -170,6 +174,12 @@ def test_every_case_runs_for_a_short_time(path: Path, tmp_path: Path) -> None:
         assert key in result.summary
     assert all(np.isfinite(v) for v in result.summary.values() if isinstance(v, float))
     assert result.plots and all(p.exists() for p in result.plots)
+    passes = result.summary["pass_seconds"]
+    assert list(passes) == PASSES
+    assert passes["rates"] > 0 and passes["neighbor_search"] > 0
+    assert all(seconds >= 0 for seconds in passes.values())
+    # the passes are parts of the time spent inside the core
+    assert sum(passes.values()) <= 1.01 * result.summary["solver_seconds"] + 1e-3
 
 
 def test_run_without_a_folder_returns_the_result_only() -> None:

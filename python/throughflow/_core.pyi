@@ -252,6 +252,10 @@ class Simulation:
     def wall_particle_forces(self) -> dict[str, npt.NDArray[np.generic]]:
         """The force on each wall particle at the end of the last step: ``id`` (n,) and
         ``pressure``, ``viscous``, ``artificial`` (n, dim), wall particles in index order."""
+    def pass_seconds(self) -> dict[str, float]:
+        """Wall-clock seconds spent in each pass of the step since construction or restore,
+        in step order: reorder, integrate, neighbor_search, zone_conditions, wall_states,
+        rates, wall_force, particle_shifting, life_cycle, checks_and_time_step."""
     def diagnostics(self) -> dict[str, float | list[float]]:
         """Global sums: n_particles, mass, momentum (list of dim), kinetic_energy,
         internal_energy, total_energy, over fluid particles; ``domain_mass`` (the mass of

@@ -258,7 +258,15 @@ def run(
     last = {**runner_state.get("last", {"index": -1, "step": 0}), "written": bool(resume)}
     clock = {"solver_seconds": runner_state.get("solver_seconds", 0.0),
              "particle_steps": runner_state.get("particle_steps", 0),
-             "earlier_wall_seconds": runner_state.get("wall_seconds", 0.0)}
+             "earlier_wall_seconds": runner_state.get("wall_seconds", 0.0),
+             "earlier_pass_seconds": runner_state.get("pass_seconds", {})}
+
+    def pass_seconds() -> dict[str, float]:
+        """Seconds per pass of the core's step over the whole run (a restored core counts
+        from zero; the checkpoint carries what came before)."""
+        earlier = clock["earlier_pass_seconds"]
+        return {name: earlier.get(name, 0.0) + seconds
+                for name, seconds in sim.pass_seconds().items()}
 
     def add_to_result(row: dict[str, Any], core_diagnostics: dict[str, Any],
                       fields: dict[str, np.ndarray]) -> None:
@@ -295,6 +303,7 @@ def run(
             "writer": writer.writer_state(), "last": last,
             "solver_seconds": clock["solver_seconds"],
             "particle_steps": clock["particle_steps"],
+            "pass_seconds": pass_seconds(),
             "wall_seconds": clock["earlier_wall_seconds"] + wallclock.perf_counter() - started})
 
     first_output = runner_state.get("next_output", 0)
@@ -367,6 +376,7 @@ def run(
         "wall_seconds": wall_seconds,
         "solver_seconds": solver_seconds,
         "particle_steps_per_second": particle_steps / solver_seconds if solver_seconds else 0.0,
+        "pass_seconds": pass_seconds(),
         "threads": sim.threads,
         **({"restarted_from_step": resume[0]["step_count"]} if resume is not None else {}),
         "version": throughflow.__version__,

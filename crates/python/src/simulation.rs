@@ -315,6 +315,18 @@ impl PySimulation {
         })
     }
 
+    /// Wall-clock seconds spent in each pass of the step since construction or restore:
+    /// {pass name: seconds}, in step order (core simulation/pass_times.rs).
+    fn pass_seconds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        dispatch!(&self.sim, s => {
+            for (name, seconds) in s.pass_times().table() {
+                d.set_item(name, seconds)?;
+            }
+        });
+        Ok(d)
+    }
+
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         dispatch!(&self.sim, s => {

@@ -162,6 +162,7 @@ impl<const D: usize> Simulation<D> {
             step_count: state.step_count,
             next_step: state.next_step,
             max_particles: state.max_particles,
+            pass_times: super::PassTimes::default(),
         })
     }
 }

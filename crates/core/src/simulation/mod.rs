@@ -11,9 +11,13 @@
 mod checkpoint;
 mod checks;
 mod conditions;
+mod pass_times;
 mod reorder;
 
 pub use checkpoint::SimulationState;
+pub use pass_times::{Pass, PassTimes};
+
+use std::time::Instant;
 
 use std::collections::HashMap;
 
@@ -85,6 +89,9 @@ pub struct Simulation<const D: usize> {
     next_step: TimeStepLimit,
     /// The particle count at which a run stops with `TooManyParticles` (None: no limit).
     max_particles: Option<usize>,
+    /// Wall-clock seconds per pass of the steps since construction (not state: not
+    /// checkpointed).
+    pass_times: PassTimes,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -162,6 +169,7 @@ impl<const D: usize> Simulation<D> {
                 limiter: crate::integrate::time_step::Limiter::Maximum,
             },
             max_particles: None,
+            pass_times: PassTimes::default(),
         };
         sim.update_state()?;
         let rates = sim.evaluate_rates(true)?;
@@ -173,6 +181,8 @@ impl<const D: usize> Simulation<D> {
         }
         sim.check_state()?;
         sim.next_step = stable_time_step(&sim.particles, &sim.settings);
+        // The clock counts the steps only, not this set-up evaluation.
+        sim.pass_times = PassTimes::default();
         Ok(sim)
     }
 
@@ -261,6 +271,12 @@ impl<const D: usize> Simulation<D> {
     pub fn wall_impulse(&self) -> WallForce<D> {
         self.wall_impulse
     }
+    /// Seconds spent in each pass of the steps taken since this simulation was built or
+    /// restored.
+    pub fn pass_times(&self) -> &PassTimes {
+        &self.pass_times
+    }
+
     pub fn step_count(&self) -> u64 {
         self.step_count
     }
@@ -298,43 +314,54 @@ impl<const D: usize> Simulation<D> {
 
     /// One step of length `dt`.
     pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        let mut clock = Instant::now();
         if self.step_count.is_multiple_of(reorder::INTERVAL_STEPS) {
             self.reorder_by_cell();
+            clock = self.pass_times.book(Pass::Reorder, clock);
         }
         let mut previous = std::mem::take(&mut self.previous_rates);
         drift_and_predict(&mut self.particles, dt, &mut previous);
         self.move_inflow_zones(dt);
         self.update_state()?;
+        self.pass_times.book(Pass::Integrate, clock);
         let two = self.settings.time_step.scheme == StepScheme::TwoEvaluations;
         {
             // (dropped before the second evaluation allocates its own: memory per particle)
             let rates = self.evaluate_rates(!two)?;
+            clock = Instant::now();
             correct(&mut self.particles, dt, &previous, &rates);
+            clock = self.pass_times.book(Pass::Integrate, clock);
         }
         if let Some(shifting) = self.settings.particle_shifting {
             // After the kick, so the second evaluation sees the step's final positions; the
             // shifts (far below a spacing) leave the neighbour lists standing.
             let shifts = shifting.shifts(&self.particles, &self.neighbors, &self.sbox, dt);
             apply_shifts(&mut self.particles, &shifts);
+            clock = self.pass_times.book(Pass::ParticleShifting, clock);
         }
         self.previous_rates = previous;
         self.update_equation_of_state();
+        self.pass_times.book(Pass::Integrate, clock);
         if two {
             // Rates of the corrected state at the same positions: the neighbour lists stand.
             let rates = self.rates_at_current_positions(true);
+            clock = Instant::now();
             for (i, r) in rates.iter().enumerate() {
                 self.particles.drho[i] = r.drho;
                 self.particles.dv[i] = r.dv;
                 self.particles.de[i] = r.de;
                 self.particles.dalpha[i] = r.dalpha;
             }
+            self.pass_times.book(Pass::Integrate, clock);
         }
+        clock = Instant::now();
         self.time += dt;
         self.step_count += 1;
         if self.has_walls {
             self.wall_impulse.add_scaled(&self.wall_force, dt);
         }
         self.check_state()?;
+        clock = self.pass_times.book(Pass::ChecksAndTimeStep, clock);
         if !self.zones.is_empty() {
             lifecycle::apply(
                 &mut self.particles,
@@ -353,9 +380,11 @@ impl<const D: usize> Simulation<D> {
                     time: self.time,
                 });
             }
+            clock = self.pass_times.book(Pass::LifeCycle, clock);
         }
         self.check_bounds()?;
         self.next_step = stable_time_step(&self.particles, &self.settings);
+        self.pass_times.book(Pass::ChecksAndTimeStep, clock);
         Ok(())
     }
 
@@ -407,6 +436,7 @@ impl<const D: usize> Simulation<D> {
     /// Neighbour search, then the rates at the current positions and state (`last`: this
     /// evaluation ends the step, see `rates_at_current_positions`).
     fn evaluate_rates(&mut self, last: bool) -> Result<Vec<Rate<D>>, SimError> {
+        let clock = Instant::now();
         self.fill_radii();
         self.search.update(
             &self.sbox,
@@ -414,6 +444,7 @@ impl<const D: usize> Simulation<D> {
             &self.radii,
             &mut self.neighbors,
         )?;
+        self.pass_times.book(Pass::NeighborSearch, clock);
         Ok(self.rates_at_current_positions(last))
     }
 
@@ -422,11 +453,14 @@ impl<const D: usize> Simulation<D> {
     /// walls is measured too (it describes the state the step ends in; an earlier
     /// evaluation's would be overwritten unread).
     fn rates_at_current_positions(&mut self, last: bool) -> Vec<Rate<D>> {
+        let mut clock = Instant::now();
         if !self.zones.is_empty() {
             self.apply_conditions();
+            clock = self.pass_times.book(Pass::ZoneConditions, clock);
         }
         if self.has_walls {
             self.update_walls();
+            clock = self.pass_times.book(Pass::WallStates, clock);
         }
         self.factors.update(&self.particles);
         let duct = self
@@ -454,9 +488,11 @@ impl<const D: usize> Simulation<D> {
                 rates
             }
         };
+        clock = self.pass_times.book(Pass::Rates, clock);
         if self.has_walls && last {
             self.wall_particle_forces = wall_particle_forces(&inputs, self.wall_force_gauge);
             self.wall_force = total_force(&self.wall_particle_forces);
+            self.pass_times.book(Pass::WallForce, clock);
         }
         rates
     }
