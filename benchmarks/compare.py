@@ -47,13 +47,14 @@ WARMUP_STEPS = 5
 DEFAULT_PYSPH = ROOT / ".venv-bench" / "bin" / "python"
 
 
-def throughflow_worker(nx: int, steps: int, threads: int, h_over_dx: float) -> dict:
+def throughflow_worker(nx: int, steps: int, threads: int, h_over_dx: float,
+                       overrides: list[str]) -> dict:
     """Build the cylinder case at dx = D / nx, take the warm-up steps, time ``steps``."""
     from throughflow.case import load_case
     from throughflow.runner import new_simulation
 
     case = load_case(CASE, [f"setup.spacing_ratio={1.0 / nx}",
-                            f"setup.smoothing_ratio={h_over_dx}"])
+                            f"setup.smoothing_ratio={h_over_dx}", *overrides])
     sim = new_simulation(case, case.setup_spec.make_initial(case), threads)
     sim.advance(1e300, WARMUP_STEPS)
     n = sim.n_particles
@@ -63,12 +64,14 @@ def throughflow_worker(nx: int, steps: int, threads: int, h_over_dx: float) -> d
     return {"code": "throughflow", "config": f"{threads} thread{'s' * (threads > 1)}",
             "nx": nx, "n": n, "steps": steps, "seconds": seconds,
             "cpu_per_wall": (time.process_time() - cpu0) / seconds,
-            "particle_steps_per_second": n * steps / seconds, "h_over_dx": h_over_dx}
+            "particle_steps_per_second": n * steps / seconds, "h_over_dx": h_over_dx,
+            "overrides": overrides}
 
 
-def run_throughflow(nx: int, steps: int, threads: int, h_over_dx: float) -> dict:
+def run_throughflow(nx: int, steps: int, threads: int, h_over_dx: float,
+                    overrides: list[str]) -> dict:
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", str(nx), str(steps),
-           str(threads), str(h_over_dx)]
+           str(threads), str(h_over_dx), *overrides]
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     done = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
     if done.returncode != 0:
@@ -145,9 +148,9 @@ def table(rows: list[dict]) -> str:
 
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        nx, steps, threads, h_over_dx = sys.argv[2:6]
+        nx, steps, threads, h_over_dx, *overrides = sys.argv[2:]
         print(json.dumps(throughflow_worker(int(nx), int(steps), int(threads),
-                                            float(h_over_dx))))
+                                            float(h_over_dx), overrides)))
         return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nx", type=int, nargs="+", default=[9, 18, 37],
@@ -155,6 +158,10 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--throughflow-h-over-dx", type=float, default=2.0)
+    parser.add_argument("--throughflow-set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="a case override for throughflow's runs, e.g. "
+                             "physics.kernel_correction=none (nearer PySPH's physics)")
     parser.add_argument("--pysph-python", type=Path, default=DEFAULT_PYSPH)
     parser.add_argument("--no-pysph", action="store_true", help="throughflow only")
     parser.add_argument("--json", type=Path, default=None)
@@ -172,7 +179,8 @@ def main() -> None:
             if use_pysph:
                 runs = [runs[0], ("pysph", False), runs[1], ("pysph", True)]
             for code, config in runs:
-                row = (run_throughflow(nx, args.steps, int(config), args.throughflow_h_over_dx)
+                row = (run_throughflow(nx, args.steps, int(config), args.throughflow_h_over_dx,
+                                       args.overrides)
                        if code == "throughflow"
                        else run_pysph(args.pysph_python, nx, args.steps, bool(config)))
                 key = (row["code"], row["config"], nx)

@@ -55,6 +55,9 @@ SHIFTING = "cylinder_re100_graded_shifting"  # beyond the paper: shifting, no re
 WIDTH_STUDY = ("cylinder_re100_graded", "cylinder_re100_graded_w16",
                "cylinder_re100_graded_w32")
 UNCONFINED = {"strouhal": 0.164, "cd_mean": 1.34, "cl_amplitude": 0.335}
+# The cost of graded against uniform stepped side by side on one machine (graded_cost.py):
+# the two full runs' wall times come from different windows and loads.
+SIDE_BY_SIDE_COST = REPO / "benchmarks" / "results_graded_cost.json"
 PAPER_ST_8D = 0.18
 TARGETS = {"min_periods": 10, "graded_st_rel": 0.02, "graded_cost_ratio": 1.0 / 3.0,
            "wide_st_rel": 0.02, "wide_cd_rel": 0.05, "graded_minutes": 30.0}
@@ -70,16 +73,24 @@ def figures(summary: dict[str, Any], width: float) -> dict[str, Any]:
     return out
 
 
+def side_by_side_cost() -> float | None:
+    """Graded over uniform seconds per D/U from ``graded_cost.py`` (None if not run)."""
+    if not SIDE_BY_SIDE_COST.exists():
+        return None
+    return json.loads(SIDE_BY_SIDE_COST.read_text()).get("cost_ratio")
+
+
 def compare(results: dict[str, dict[str, Any]]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     graded, uniform = results.get(CASES[0]), results.get(CASES[1])
     if graded and uniform and graded["strouhal"] and uniform["strouhal"]:
         st_rel = graded["strouhal"] / uniform["strouhal"] - 1.0
-        cost = graded["wall_seconds"] / uniform["wall_seconds"]
+        cost = side_by_side_cost()
         out["graded_vs_uniform"] = {
             "st_rel_difference": st_rel, "cost_ratio": cost,
+            "cost_source": str(SIDE_BY_SIDE_COST.relative_to(REPO)) if cost else None,
             "met": abs(st_rel) <= TARGETS["graded_st_rel"]
-            and cost <= TARGETS["graded_cost_ratio"]}
+            and cost is not None and cost <= TARGETS["graded_cost_ratio"]}
     if graded:
         minutes = (graded["wall_seconds"] or 0.0) / 60.0
         out["graded_8d"] = {"strouhal": graded["strouhal"], "paper": PAPER_ST_8D,
@@ -122,15 +133,21 @@ def plot(results: dict[str, dict[str, Any]], histories: dict[str, np.ndarray],
             ax.grid(True, lw=0.3)
         fig.suptitle("Re = 100 cylinder: shedding against the domain width")
         paths.append(plots.save(fig, out_dir / "width_study.png"))
-    if histories:
+    drawn = {name: h for name, h in histories.items() if h.size}
+    if drawn:
+        # Every case's Cl(t) in lift.png; when a kept case has no stored history (results
+        # written before cl_histories), lift.png stays and the new runs get their own file.
+        complete = set(drawn) >= set(results)
         fig, axes = plots.new_figure(1, 1, width=9, height=4)
-        for name, history in histories.items():
+        for name, history in drawn.items():
             axes[0, 0].plot(history[:, 0], history[:, 2], lw=0.8, label=name)
         axes[0, 0].set_xlabel("t U / D")
         axes[0, 0].set_ylabel("Cl")
         axes[0, 0].legend(fontsize=8)
         axes[0, 0].grid(True, lw=0.3)
-        paths.append(plots.save(fig, out_dir / "lift.png"))
+        name = "lift.png" if complete else "lift_" + "_".join(
+            n.removeprefix("cylinder_re100_") for n in drawn) + ".png"
+        paths.append(plots.save(fig, out_dir / name))
     return [str(p) for p in paths]
 
 
@@ -141,8 +158,14 @@ def main() -> None:
     parser.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES)
     parser.add_argument("--set", dest="overrides", action="append", default=[])
     parser.add_argument("--from-runs", type=Path, default=None)
+    parser.add_argument("--keep-missing", action="store_true",
+                        help="keep the figures of the cases that were not run or found this "
+                             "time from the existing results.json")
     args = parser.parse_args()
     results, histories = {}, {}
+    previous: dict[str, Any] = {}
+    if args.keep_missing and (args.out_dir / "results.json").exists():
+        previous = json.loads((args.out_dir / "results.json").read_text())
     for name in args.cases:
         if args.from_runs is not None:
             folder = args.from_runs / name
@@ -165,11 +188,18 @@ def main() -> None:
             for picture in ("speed.png", "material.png"):
                 if (plot_dir / picture).exists():
                     shutil.copy(plot_dir / picture, args.out_dir / picture)
+    for name, kept in previous.get("cases", {}).items():
+        if name not in results:
+            results[name] = kept
+            if name in previous.get("cl_histories", {}):
+                histories[name] = np.array(previous["cl_histories"][name], float).reshape(-1, 3)
     out = {
         "what": "Re = 100 cylinder, M = 0.1, Giles inlet and outlet, periodic sides",
         "targets": TARGETS, "unconfined_literature": UNCONFINED, "paper_st_8d": PAPER_ST_8D,
         "cases": results, "comparison": compare(results),
         "plots": plot(results, histories, args.out_dir),
+        # (t, Cd, Cl) at every output, so that a later --keep-missing can redraw lift.png
+        "cl_histories": {name: h.tolist() for name, h in histories.items()},
         "provenance": {"git": git_revision(REPO), "core": core_library(),
                        "version": throughflow.__version__, "python": platform.python_version(),
                        "cpu_count": os.cpu_count(), "overrides": args.overrides,

@@ -46,6 +46,13 @@ impl ParticleShifting {
             .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
             .map(|i| norm(&particles.v[i]))
             .reduce(|| 0.0, f64::max);
+        // Per particle, not per pair: V_b = m_b / rho_b and 1/h (the pair loop then holds
+        // no division but the kernel's, as the rates pass; benchmarks/README.md, change 10).
+        let volume: Vec<f64> = (0..particles.len())
+            .into_par_iter()
+            .map(|b| particles.volume(b))
+            .collect();
+        let inverse_h: Vec<f64> = particles.h.par_iter().map(|&h| 1.0 / h).collect();
         (0..particles.len())
             .into_par_iter()
             .map(|a| {
@@ -66,16 +73,20 @@ impl ParticleShifting {
                     let b = b as usize;
                     let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
                     let r = norm(&dx);
-                    let h = 0.5 * (particles.h[a] + particles.h[b]);
-                    let grad = CubicSpline::<D>::gradient(&dx, r, h);
-                    let volume = particles.volume(b);
+                    let inverse_pair_h = if particles.h[a] == particles.h[b] {
+                        inverse_h[a]
+                    } else {
+                        2.0 / (particles.h[a] + particles.h[b])
+                    };
+                    let (_, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_pair_h);
+                    let grad = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
                     for k in 0..D {
-                        grad_c[k] += volume * grad[k];
+                        grad_c[k] += volume[b] * grad[k];
                     }
                 }
                 let scale = self.coefficient * particles.h[a] * speed * dt;
                 let mut shift = grad_c.map(|g| -scale * g);
-                let cap = self.max_fraction * local_spacing::<D>(particles.volume(a));
+                let cap = self.max_fraction * local_spacing::<D>(volume[a]);
                 let length = norm(&shift);
                 if length > cap {
                     shift = shift.map(|s| s * cap / length);
