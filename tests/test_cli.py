@@ -87,6 +87,7 @@ def test_run_writes_every_output(tmp_path: Path) -> None:
     assert summary == json.loads(result.stdout)
     assert summary["threads"] == 1 and summary["n_steps"] > 0
     assert summary["n_particles"] == 50 + 6  # 50 / 8 right particles, rounded
+    assert "where the solver's time went: " in result.stderr and "rates" in result.stderr
 
     run = load_run(out)
     assert len(run.snapshots) == 3  # t = 0, 0.01, 0.02

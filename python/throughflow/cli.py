@@ -129,7 +129,20 @@ def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
         click.echo(f"interrupted; the files written so far in {out_dir} are complete", err=True)
         sys.exit(EXIT_INTERRUPTED)
     click.echo(json.dumps(result.summary, indent=2, default=str))
+    if result.summary.get("pass_seconds"):
+        click.echo(_time_per_pass(result.summary["pass_seconds"]), err=True)
     click.echo(f"wrote {out_dir}", err=True)
+
+
+def _time_per_pass(seconds: dict[str, float]) -> str:
+    """'where the solver's time went: rates 68%, ...', the passes of 1% and more, largest
+    first (summary.json pass_seconds)."""
+    total = sum(seconds.values())
+    if total <= 0:
+        return "where the solver's time went: (no steps)"
+    shares = sorted(((value / total, name) for name, value in seconds.items()), reverse=True)
+    return "where the solver's time went: " + ", ".join(
+        f"{name.replace('_', ' ')} {share:.0%}" for share, name in shares if share >= 0.01)
 
 
 @cli.command("validate")
