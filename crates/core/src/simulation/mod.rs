@@ -4,9 +4,14 @@
 //! 1. drift positions, predict velocity, density and energy with the rates of the last step;
 //! 2. wrap periodic axes, update pressure and sound speed from the equation of state;
 //! 3. neighbour search over all particles;
-//! 4. Bonet-Lok correction pass (when on);
-//! 5. rates pass;
-//! 6. correct velocity, density and energy; check the state; next time step from the rates.
+//! 4. the zone conditions and the wall states, then one pass per particle that sums its
+//!    Bonet-Lok correction (when on) and its rates over its pairs;
+//! 5. correct velocity, density and energy; shift the fluid particles (with particle
+//!    shifting); then, by default, the conditions, walls and rates again at the corrected
+//!    state, on the same lists;
+//! 6. check the state; the life cycle of the zones; the next time step from the rates.
+//!
+//! The wall-clock time of each pass is booked in `pass_times` (pass_times.rs).
 
 mod checkpoint;
 mod checks;
@@ -17,9 +22,8 @@ mod reorder;
 pub use checkpoint::SimulationState;
 pub use pass_times::{Pass, PassTimes};
 
-use std::time::Instant;
-
 use std::collections::HashMap;
+use std::time::Instant;
 
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
