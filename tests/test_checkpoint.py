@@ -108,11 +108,17 @@ def test_sigint_writes_a_checkpoint_and_exits_130(reference_run, tmp_path) -> No
     assert process.returncode == 130, err
     assert "stopped by SIGINT" in err and "--restart" in err and "Traceback" not in err
     assert not (folder / "summary.json").exists()
+    # the time per pass before the stop travels in the checkpoint
+    _, runner_state = ckpt.read_checkpoint(ckpt.newest_checkpoint(folder))
+    before = runner_state["pass_seconds"]
+    assert before["rates"] > 0
     restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
                         "--threads", "1")  # [run] may change: the core is thread-deterministic
     out, err = restarted.communicate(timeout=300)
     assert restarted.returncode == 0, err
     assert_same_run(reference_run, folder)
+    after = json.loads(out)["pass_seconds"]
+    assert all(after[name] >= seconds for name, seconds in before.items())
 
 
 def test_restart_of_another_case_is_refused_with_the_key(tmp_path) -> None:
