@@ -11,6 +11,8 @@ particle counts, but every cost (neighbours, zones, walls) is in it.
 
     python benchmarks/graded_cost.py --steps 100 --json benchmarks/results_graded_cost.json
     python benchmarks/graded_cost.py --steps 2 --repeat 1   # a smoke run
+    python benchmarks/graded_cost.py --graded-set setup.fine_half_width=1.25 \
+        --graded-set setup.coarse_from=1.8                  # a narrower fine band
 """
 
 from __future__ import annotations
@@ -27,11 +29,11 @@ CASES = ("cylinder_re100_graded", "cylinder_re100_uniform")
 WARMUP_STEPS = 5
 
 
-def worker(name: str, steps: int, threads: int) -> dict:
+def worker(name: str, steps: int, threads: int, overrides: list[str]) -> dict:
     from throughflow.case import load_case
     from throughflow.runner import new_simulation
 
-    case = load_case(ROOT / "cases" / f"{name}.toml")
+    case = load_case(ROOT / "cases" / f"{name}.toml", overrides)
     sim = new_simulation(case, case.setup_spec.make_initial(case), threads)
     sim.advance(1e300, WARMUP_STEPS)
     t0, start = sim.time, time.perf_counter()
@@ -39,14 +41,15 @@ def worker(name: str, steps: int, threads: int) -> dict:
     seconds = time.perf_counter() - start
     simulated = sim.time - t0  # D = U = 1: in D/U
     n = sim.n_particles
-    return {"case": name, "threads": threads, "n": n, "steps": steps, "seconds": seconds,
+    return {"case": name, "overrides": overrides, "threads": threads, "n": n, "steps": steps,
+            "seconds": seconds,
             "dt": simulated / steps, "particle_steps_per_second": n * steps / seconds,
             "seconds_per_unit_time": seconds / simulated}
 
 
-def run_worker(name: str, steps: int, threads: int) -> dict:
+def run_worker(name: str, steps: int, threads: int, overrides: list[str]) -> dict:
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", name, str(steps),
-           str(threads)]
+           str(threads), *overrides]
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         raise SystemExit(f"worker for {name} failed:\n{done.stderr}")
@@ -55,19 +58,23 @@ def run_worker(name: str, steps: int, threads: int) -> dict:
 
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        print(json.dumps(worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))))
+        print(json.dumps(worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]),
+                                sys.argv[5:])))
         return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", nargs=2, default=list(CASES), metavar=("GRADED", "UNIFORM"))
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--graded-set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE", help="an override of the graded case's keys")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
     best: dict[str, dict] = {}
     for _ in range(args.repeat):
         for name in args.cases:
-            r = run_worker(name, args.steps, args.threads)
+            overrides = args.overrides if name == args.cases[0] else []
+            r = run_worker(name, args.steps, args.threads, overrides)
             print(f"  {name}: {r['n']} particles, {r['particle_steps_per_second']:.3e} "
                   f"particle-steps/s, {r['seconds_per_unit_time']:.1f} s per D/U", flush=True)
             if name not in best or r["seconds"] < best[name]["seconds"]:
