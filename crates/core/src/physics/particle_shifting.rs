@@ -27,15 +27,19 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
+use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::ParticleShifting;
 use crate::vector::{norm, Vector};
 
 impl ParticleShifting {
     /// The shift of every particle (zero but for fluid particles) for a step of `dt`.
+    /// `factors` are the last evaluation's: only their smoothing lengths are read (h does
+    /// not change between an evaluation and the shift), the volumes come from `particles`.
     pub fn shifts<const D: usize>(
         &self,
         particles: &Particles<D>,
+        factors: &ParticleFactors<D>,
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
         dt: f64,
@@ -46,13 +50,12 @@ impl ParticleShifting {
             .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
             .map(|i| norm(&particles.v[i]))
             .reduce(|| 0.0, f64::max);
-        // Per particle, not per pair: V_b = m_b / rho_b and 1/h (the pair loop then holds
-        // no division but the kernel's, as the rates pass; benchmarks/README.md, change 10).
+        // Per particle, not per pair: V_b = m_b / rho_b at the corrected state, and 1/h
+        // from the factors (benchmarks/README.md, change 10).
         let volume: Vec<f64> = (0..particles.len())
             .into_par_iter()
             .map(|b| particles.volume(b))
             .collect();
-        let inverse_h: Vec<f64> = particles.h.par_iter().map(|&h| 1.0 / h).collect();
         (0..particles.len())
             .into_par_iter()
             .map(|a| {
@@ -73,12 +76,8 @@ impl ParticleShifting {
                     let b = b as usize;
                     let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
                     let r = norm(&dx);
-                    let inverse_pair_h = if particles.h[a] == particles.h[b] {
-                        inverse_h[a]
-                    } else {
-                        2.0 / (particles.h[a] + particles.h[b])
-                    };
-                    let (_, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_pair_h);
+                    let inverse_h = inverse_pair_h(&factors[a], &factors[b]);
+                    let (_, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
                     let grad = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
                     for k in 0..D {
                         grad_c[k] += volume[b] * grad[k];
@@ -157,7 +156,9 @@ mod tests {
             max_fraction: 0.2,
             near_walls: true,
         };
-        shifting.shifts(p, &list, sbox, 0.001)
+        let mut factors = ParticleFactors::default();
+        factors.update(p);
+        shifting.shifts(p, &factors, &list, sbox, 0.001)
     }
 
     #[test]
@@ -212,8 +213,10 @@ mod tests {
             near_walls: true,
         };
         // a huge step: every shift is capped
+        let mut factors = ParticleFactors::default();
+        factors.update(&p);
         let worst = shifting
-            .shifts(&p, &list, &sbox, 10.0)
+            .shifts(&p, &factors, &list, &sbox, 10.0)
             .iter()
             .map(norm)
             .fold(0.0, f64::max);

@@ -339,7 +339,13 @@ impl<const D: usize> Simulation<D> {
         if let Some(shifting) = self.settings.particle_shifting {
             // After the kick, so the second evaluation sees the step's final positions; the
             // shifts (far below a spacing) leave the neighbour lists standing.
-            let shifts = shifting.shifts(&self.particles, &self.neighbors, &self.sbox, dt);
+            let shifts = shifting.shifts(
+                &self.particles,
+                &self.factors,
+                &self.neighbors,
+                &self.sbox,
+                dt,
+            );
             apply_shifts(&mut self.particles, &shifts);
             clock = self.pass_times.book(Pass::ParticleShifting, clock);
         }
