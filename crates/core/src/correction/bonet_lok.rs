@@ -98,7 +98,12 @@ impl<const D: usize> MomentSums<D> {
     /// Add neighbour b of volume `volume_b` (`pair` is seen from a).
     #[inline(always)]
     pub fn add(&mut self, volume_b: f64, pair: &PairGeometry<D>) {
-        let (w, g, dx) = (pair.w, &pair.grad_w, &pair.dx);
+        self.add_parts(volume_b, pair.w, &pair.grad_w, &pair.dx);
+    }
+
+    /// `add` from the pair's W, grad W and x_a - x_b.
+    #[inline(always)]
+    pub fn add_parts(&mut self, volume_b: f64, w: f64, g: &Vector<D>, dx: &Vector<D>) {
         self.shepard += volume_b * w;
         for i in 0..D {
             self.grad_shepard[i] += volume_b * g[i];

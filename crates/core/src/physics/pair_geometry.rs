@@ -1,7 +1,7 @@
 //! What a pair (a, b) has before any model looks at it: the minimum-image displacement, the
-//! distance, 1/h_ab and the kernel's value and gradient. Computed once per pair and
-//! evaluation, and shared by the Bonet-Lok sums and the rate terms of the same particle
-//! (physics/rates.rs keeps a particle's pairs in a small per-thread buffer between the two).
+//! distance, 1/h_ab and the kernel's value and gradient, for one pair (the separate
+//! Bonet-Lok pass, the wall force, the tests). The rates pass computes the same for all of a
+//! particle's pairs at once, column-wise (physics/pair_batch.rs).
 
 use throughflow_neighbors::SearchBox;
 

@@ -1,8 +1,11 @@
-//! The rates pass: one loop over each evolving particle's neighbours that sums every
-//! switched-on model's pair term into D rho/Dt, D u/Dt and D e/Dt.
+//! The rates pass: for each evolving particle, its pairs are gathered into columns
+//! (pair_batch.rs), every switched-on model's pair term is computed column-wise
+//! (rate_columns.rs), and the terms are summed into D rho/Dt, D u/Dt and D e/Dt.
+//! `pair_terms` below is the same model for one pair: the wall force uses it, and the tests
+//! check that the column-wise pass equals it summed pair by pair, bitwise.
 //!
-//! The loop gathers into the particle it owns (no scatter, no atomics), so the result is
-//! bitwise the same for any number of threads.
+//! Each particle sums into itself only (no scatter, no atomics), so the result is bitwise
+//! the same for any number of threads.
 //!
 //! Energy: the paper's eq. 4 holds the pressure work only; the viscous and repulsive pair
 //! factors are added to it the same way (1/2 sum m_b Pi_ab (u_a - u_b) . grad W_ab), which
@@ -16,10 +19,11 @@ use crate::correction::BonetLok;
 use crate::kernel::CubicSpline;
 use crate::particles::Particles;
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
-use crate::physics::continuity::density_rate;
+use crate::physics::pair_batch::PairBatch;
 use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::pressure::pressure_factor;
+use crate::physics::rate_columns::TermColumns;
 use crate::settings::PhysicsSettings;
 use crate::vector::{dot, Vector};
 
@@ -67,13 +71,13 @@ pub fn compute_rates<const D: usize>(inputs: &RateInputs<'_, D>) -> Vec<Rate<D>>
     let n = inputs.particles.len();
     (0..n)
         .into_par_iter()
-        .map_init(Vec::new, |pairs, a| {
+        .map_init(PairScratch::default, |scratch, a| {
             if !inputs.particles.kind[a].has_rates() {
                 return Rate::default();
             }
-            fill_pairs(inputs, a, pairs);
+            scratch.fill(inputs, a);
             let correction = inputs.correction.map(|c| c.at(a));
-            rate_of(inputs, a, correction.as_ref(), pairs)
+            rate_of(inputs, a, correction.as_ref(), scratch)
         })
         .collect()
 }
@@ -97,16 +101,12 @@ pub fn compute_corrected_rates<const D: usize>(
         .zip(inverse_moment.par_iter_mut())
         .enumerate()
         .map_init(
-            Vec::new,
-            |pairs, (a, ((((rate, s), inverse_s), grad_s), l))| {
+            PairScratch::default,
+            |scratch, (a, ((((rate, s), inverse_s), grad_s), l))| {
                 let found = if inputs.particles.kind[a].has_rates() {
-                    fill_pairs(inputs, a, pairs);
-                    let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
-                    for (&b, pair) in inputs.neighbors.neighbors(a).iter().zip(pairs.iter()) {
-                        sums.add(inputs.factors[b as usize].volume, pair);
-                    }
-                    let found = sums.finish();
-                    *rate = rate_of(inputs, a, Some(&found.correction), pairs);
+                    scratch.fill(inputs, a);
+                    let found = moment_sums(inputs, a, &scratch.pairs).finish();
+                    *rate = rate_of(inputs, a, Some(&found.correction), scratch);
                     found
                 } else {
                     ParticleCorrection::none()
@@ -123,29 +123,48 @@ pub fn compute_corrected_rates<const D: usize>(
     rates
 }
 
-/// The geometry of every pair of particle a, in neighbour order.
-#[inline]
-fn fill_pairs<const D: usize>(
-    inputs: &RateInputs<'_, D>,
-    a: usize,
-    pairs: &mut Vec<PairGeometry<D>>,
-) {
-    pairs.clear();
-    pairs.extend(
-        inputs
-            .neighbors
-            .neighbors(a)
-            .iter()
-            .map(|&b| PairGeometry::of(inputs.factors, inputs.sbox, a, b as usize)),
-    );
+/// What a thread keeps between particles: the current particle's pairs and their terms,
+/// column by column (physics/pair_batch.rs), so no particle allocates.
+#[derive(Default)]
+struct PairScratch<const D: usize> {
+    pairs: PairBatch<D>,
+    terms: TermColumns<D>,
 }
 
-/// The rates of particle a from its pairs' geometry (`pairs[k]` for its k-th neighbour).
+impl<const D: usize> PairScratch<D> {
+    #[inline]
+    fn fill(&mut self, inputs: &RateInputs<'_, D>, a: usize) {
+        self.pairs.fill(
+            inputs.factors,
+            inputs.sbox,
+            a,
+            inputs.neighbors.neighbors(a),
+            inputs.wall_viscous_velocity,
+        );
+    }
+}
+
+/// Particle a's Bonet-Lok sums over its pairs, in neighbour order.
+fn moment_sums<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    a: usize,
+    pairs: &PairBatch<D>,
+) -> MomentSums<D> {
+    let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
+    for k in 0..pairs.len() {
+        let grad_w: Vector<D> = std::array::from_fn(|i| pairs.grad_w[i][k]);
+        let dx: Vector<D> = std::array::from_fn(|i| pairs.dx[i][k]);
+        sums.add_parts(pairs.volume_b[k], pairs.w[k], &grad_w, &dx);
+    }
+    sums
+}
+
+/// The rates of particle a from its pairs in `scratch`.
 fn rate_of<const D: usize>(
     inputs: &RateInputs<'_, D>,
     a: usize,
     correction: Option<&Correction<D>>,
-    pairs: &[PairGeometry<D>],
+    scratch: &mut PairScratch<D>,
 ) -> Rate<D> {
     let p = inputs.particles;
     let settings = inputs.settings;
@@ -163,22 +182,8 @@ fn rate_of<const D: usize>(
         }
     }
 
-    for (&b, geometry) in inputs.neighbors.neighbors(a).iter().zip(pairs) {
-        let b = b as usize;
-        let pair = pair_terms(inputs, a, b, geometry, correction);
-        let mb = inputs.factors[b].m;
-        rate.drho += density_rate(rho_a, inputs.factors[b].volume, pair.du_dot_grad)
-            + pair.density_diffusion;
-        let factor = pair.total();
-        for k in 0..D {
-            rate.dv[k] -= mb * factor * pair.grad[k] - pair.wall_contact * pair.dx[k];
-        }
-        rate.de += 0.5 * mb * factor * pair.du_dot_grad;
-        if let Some(correction) = pair.wall_viscous_correction {
-            // the viscous work against the wall's mirrored velocity, not its own
-            rate.de += 0.5 * mb * correction;
-        }
-    }
+    let PairScratch { pairs, terms } = scratch;
+    terms.pair_sums(inputs, a, correction, pairs, &mut rate);
     if let Some(switch) = settings
         .artificial_viscosity
         .and_then(|av| av.switch.map(|s| (av, s)))
@@ -199,7 +204,9 @@ fn rate_of<const D: usize>(
 
 /// What one pair (a, b) contributes, split by model so that the wall force can report its
 /// pressure and viscous parts: D u_a/Dt gets -m_b (pressure + artificial + viscous) grad.
+// (some fields are read only by the tests' scalar reference sum; the wall force reads the rest)
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(not(test), allow(dead_code))]
 pub(crate) struct PairTerms<const D: usize> {
     /// The (corrected) kernel gradient with respect to x_a.
     pub grad: Vector<D>,
@@ -220,6 +227,7 @@ pub(crate) struct PairTerms<const D: usize> {
 }
 
 impl<const D: usize> PairTerms<D> {
+    #[cfg_attr(not(test), allow(dead_code))]
     #[inline(always)]
     pub fn total(&self) -> f64 {
         self.pressure + self.artificial + self.viscous
@@ -323,5 +331,219 @@ pub(crate) fn pair_terms<const D: usize>(
         density_diffusion,
         wall_contact,
         dx,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The column-wise pass (physics/rate_columns.rs) against the scalar loop it replaced:
+    //! `pair_terms` pair by pair, summed in neighbour order. They must agree bitwise.
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
+
+    use super::*;
+    use crate::eos::IdealGas;
+    use crate::particles::{ParticleInit, ParticleKind};
+    use crate::settings::{
+        ArtificialViscosity, DensityDiffusion, KernelCorrection, PhysicalViscosity, Repulsion,
+        SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
+    };
+
+    /// Every model on, the repulsion with `exponent`.
+    fn all_models(exponent: f64) -> PhysicsSettings {
+        PhysicsSettings {
+            gas: IdealGas {
+                gamma: 1.4,
+                gas_constant: 1.0,
+            },
+            kernel_correction: KernelCorrection::BonetLok,
+            smoothing_length: SmoothingLength::Fixed,
+            artificial_viscosity: Some(ArtificialViscosity {
+                alpha: 1.0,
+                beta: 2.0,
+                switch: Some(ViscositySwitch {
+                    alpha_min: 0.1,
+                    decay: 0.2,
+                }),
+            }),
+            physical_viscosity: Some(PhysicalViscosity { mu: 0.01 }),
+            repulsion: Some(Repulsion {
+                zeta: 0.05,
+                exponent,
+            }),
+            density_diffusion: Some(DensityDiffusion { delta: 0.1 }),
+            wall_contact: Some(WallContact {
+                strength: 4.0,
+                range: 0.9,
+            }),
+            particle_shifting: None,
+            time_step: TimeStepControl::default(),
+            duct: None,
+        }
+    }
+
+    /// A jittered, periodic-in-x lattice with two smoothing lengths, random states and a
+    /// row of wall particles, its neighbour lists and a mirrored wall velocity.
+    struct Fixture {
+        particles: Particles<2>,
+        sbox: SearchBox<2>,
+        neighbors: NeighborList,
+        factors: ParticleFactors<2>,
+        wall_velocity: Vec<Vector<2>>,
+    }
+
+    fn fixture() -> Fixture {
+        let (n, dx) = (14, 0.1);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let gas = all_models(1.0).gas;
+        let mut particles = Particles::<2>::new();
+        for j in 0..n {
+            for i in 0..n {
+                let jitter = |rng: &mut ChaCha8Rng| 0.3 * dx * rng.random_range(-1.0..1.0);
+                let x = [
+                    (i as f64 + 0.5) * dx + jitter(&mut rng),
+                    (j as f64 + 0.5) * dx + jitter(&mut rng),
+                ];
+                let wall = j == 0;
+                particles.push(ParticleInit {
+                    x,
+                    v: [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)],
+                    rho: rng.random_range(0.95..1.05),
+                    e: rng.random_range(2.4..2.6),
+                    m: dx * dx * rng.random_range(0.9..1.1),
+                    h: if i % 3 == 0 { 2.4 * dx } else { 2.0 * dx },
+                    kind: if wall {
+                        ParticleKind::Wall
+                    } else {
+                        ParticleKind::Fluid
+                    },
+                });
+            }
+        }
+        for a in 0..particles.len() {
+            particles.p[a] = gas.pressure(particles.rho[a], particles.e[a]);
+            particles.c[a] = gas.sound_speed(particles.rho[a], particles.p[a]);
+            particles.alpha[a] = rng.random_range(0.1..1.0);
+        }
+        let sbox = SearchBox::new([0.0, -1.0], [n as f64 * dx, 3.0], [true, false]).unwrap();
+        let radii: Vec<f64> = particles.h.iter().map(|h| 2.0 * h).collect();
+        let mut neighbors = NeighborList::default();
+        NeighborSearch::new()
+            .update(&sbox, &particles.x, &radii, &mut neighbors)
+            .unwrap();
+        let wall_velocity = (0..particles.len())
+            .map(|_| [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)])
+            .collect();
+        let factors = ParticleFactors::of(&particles);
+        Fixture {
+            particles,
+            sbox,
+            neighbors,
+            factors,
+            wall_velocity,
+        }
+    }
+
+    /// The scalar loop: each pair's `pair_terms`, summed in neighbour order.
+    fn scalar_rate(inputs: &RateInputs<'_, 2>, a: usize, corr: Option<&Correction<2>>) -> Rate<2> {
+        let p = inputs.particles;
+        let mut rate = Rate::<2>::default();
+        if let Some(corr) = corr {
+            let w0 = CubicSpline::<2>::value_from_inverse(0.0, inputs.factors[a].inverse_h);
+            let g = corr.gradient(w0, &[0.0; 2]);
+            let factor = 2.0 * inputs.factors[a].pressure_half;
+            for k in 0..2 {
+                rate.dv[k] -= p.m[a] * factor * g[k];
+            }
+        }
+        for &b in inputs.neighbors.neighbors(a) {
+            let b = b as usize;
+            let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
+            let pair = pair_terms(inputs, a, b, &geometry, corr);
+            let mb = inputs.factors[b].m;
+            rate.drho +=
+                p.rho[a] * inputs.factors[b].volume * pair.du_dot_grad + pair.density_diffusion;
+            let factor = pair.total();
+            for k in 0..2 {
+                rate.dv[k] -= mb * factor * pair.grad[k] - pair.wall_contact * pair.dx[k];
+            }
+            rate.de += 0.5 * mb * factor * pair.du_dot_grad;
+            if let Some(correction) = pair.wall_viscous_correction {
+                rate.de += 0.5 * mb * correction;
+            }
+        }
+        rate
+    }
+
+    fn check_bitwise(settings: &PhysicsSettings) {
+        let f = fixture();
+        let mut inputs = RateInputs {
+            particles: &f.particles,
+            neighbors: &f.neighbors,
+            sbox: &f.sbox,
+            settings,
+            factors: &f.factors,
+            correction: None,
+            duct: None,
+            wall_viscous_velocity: Some(&f.wall_velocity),
+        };
+        let mut correction = BonetLok::default();
+        let corrected = compute_corrected_rates(&inputs, &mut correction);
+        let plain = compute_rates(&inputs);
+        inputs.correction = Some(&correction);
+        let with_given = compute_rates(&inputs);
+        let mut wall_pairs = 0;
+        for a in 0..f.particles.len() {
+            if !f.particles.kind[a].has_rates() {
+                assert_eq!(corrected[a], Rate::default());
+                continue;
+            }
+            wall_pairs += f
+                .neighbors
+                .neighbors(a)
+                .iter()
+                .filter(|&&b| f.factors[b as usize].is_wall)
+                .count();
+            let corr = correction.at(a);
+            let expect = scalar_rate(&inputs, a, Some(&corr));
+            let (got, given) = (corrected[a], with_given[a]);
+            assert_eq!(
+                (got.drho, got.dv, got.de),
+                (expect.drho, expect.dv, expect.de),
+                "particle {a}"
+            );
+            assert_eq!(
+                (given.drho, given.dv, given.de),
+                (expect.drho, expect.dv, expect.de)
+            );
+            let expect_plain = scalar_rate(&inputs, a, None);
+            let p = plain[a];
+            assert_eq!(
+                (p.drho, p.dv, p.de),
+                (expect_plain.drho, expect_plain.dv, expect_plain.de)
+            );
+        }
+        assert!(wall_pairs > 100, "the fixture has wall pairs: {wall_pairs}");
+    }
+
+    #[test]
+    fn column_pass_is_bitwise_the_scalar_pair_loop() {
+        check_bitwise(&all_models(1.0));
+    }
+
+    #[test]
+    fn column_pass_is_bitwise_the_scalar_pair_loop_with_a_repulsion_exponent() {
+        check_bitwise(&all_models(4.0));
+    }
+
+    #[test]
+    fn column_pass_is_bitwise_the_scalar_pair_loop_with_models_off() {
+        let mut settings = all_models(1.0);
+        settings.artificial_viscosity = None;
+        settings.repulsion = None;
+        settings.density_diffusion = None;
+        settings.wall_contact = None;
+        check_bitwise(&settings);
     }
 }

@@ -21,16 +21,23 @@ impl Repulsion {
         inverse_h: f64,
         spacing: f64,
     ) -> f64 {
-        let reference = CubicSpline::<D>::value_from_inverse(spacing, inverse_h);
-        if reference <= 0.0 {
-            return 0.0;
-        }
-        let ratio = w / reference;
+        let ratio = kernel_ratio::<D>(w, inverse_h, spacing);
         if self.exponent == 1.0 {
             self.zeta * ratio
         } else {
             self.zeta * ratio.powf(self.exponent)
         }
+    }
+}
+
+/// W(r_ab) / W(dr_ab) from the pair's W and 1/h (0 where W(dr_ab) is 0: dr_ab >= 2 h).
+#[inline(always)]
+pub fn kernel_ratio<const D: usize>(w: f64, inverse_h: f64, spacing: f64) -> f64 {
+    let reference = CubicSpline::<D>::value_from_inverse(spacing, inverse_h);
+    if reference <= 0.0 {
+        0.0
+    } else {
+        w / reference
     }
 }
 

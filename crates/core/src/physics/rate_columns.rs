@@ -1,0 +1,309 @@
+//! The rate terms of one particle's pairs, column by column (physics/pair_batch.rs says
+//! why): one straight-line loop per switched-on model over the pairs, then the sums into
+//! the particle's rates, pair by pair in neighbour order.
+//!
+//! Each column holds, for every pair, exactly what `rates::pair_terms` computes for it,
+//! by the same operations in the same order, and the final sums add them in the order of
+//! the scalar loop, so the rates are bitwise those of summing `pair_terms` pair by pair
+//! (the test in physics/rates.rs). A model that is off leaves its column at 0, which is
+//! what `pair_terms` adds for it.
+
+use crate::correction::bonet_lok::Correction;
+use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
+use crate::physics::pair_batch::PairBatch;
+use crate::physics::particle_factors::ParticleFactor;
+use crate::physics::pressure::pressure_factor;
+use crate::physics::rates::{Rate, RateInputs};
+use crate::physics::repulsion::kernel_ratio;
+use crate::vector::{dot, Vector};
+
+/// Per-pair terms of one particle (column k for its k-th neighbour).
+#[derive(Clone, Debug)]
+pub struct TermColumns<const D: usize> {
+    /// The (corrected) kernel gradient with respect to x_a.
+    grad: [Vec<f64>; D],
+    du_dot_grad: Vec<f64>,
+    /// (u_a - u_b) . (x_a - x_b), with a wall's mirrored velocity for u_b.
+    du_dot_dx: Vec<f64>,
+    /// 1 / (r^2 + eta^2).
+    inverse_softened: Vec<f64>,
+    /// p_a/rho_a^2 + p_b/rho_b^2, times (1 + the repulsive strength) when that is on.
+    pressure: Vec<f64>,
+    artificial: Vec<f64>,
+    viscous: Vec<f64>,
+    density_diffusion: Vec<f64>,
+    /// The pair's share of D rho_a/Dt, of m_b (total) grad and of D e_a/Dt.
+    drho: Vec<f64>,
+    momentum: [Vec<f64>; D],
+    energy: Vec<f64>,
+    /// Wall pairs only (0 for others): the contact force's coefficient and the viscous
+    /// work against the wall's mirrored velocity.
+    contact: Vec<f64>,
+    wall_work: Vec<f64>,
+}
+
+impl<const D: usize> Default for TermColumns<D> {
+    fn default() -> Self {
+        Self {
+            grad: std::array::from_fn(|_| Vec::new()),
+            du_dot_grad: Vec::new(),
+            du_dot_dx: Vec::new(),
+            inverse_softened: Vec::new(),
+            pressure: Vec::new(),
+            artificial: Vec::new(),
+            viscous: Vec::new(),
+            density_diffusion: Vec::new(),
+            drho: Vec::new(),
+            momentum: std::array::from_fn(|_| Vec::new()),
+            energy: Vec::new(),
+            contact: Vec::new(),
+            wall_work: Vec::new(),
+        }
+    }
+}
+
+impl<const D: usize> TermColumns<D> {
+    fn resize(&mut self, n: usize) {
+        for column in self.grad.iter_mut().chain(self.momentum.iter_mut()) {
+            column.resize(n, 0.0);
+        }
+        for column in [
+            &mut self.du_dot_grad,
+            &mut self.du_dot_dx,
+            &mut self.inverse_softened,
+            &mut self.pressure,
+            &mut self.artificial,
+            &mut self.viscous,
+            &mut self.density_diffusion,
+            &mut self.drho,
+            &mut self.energy,
+            &mut self.contact,
+            &mut self.wall_work,
+        ] {
+            column.resize(n, 0.0);
+        }
+    }
+
+    /// The pair sums of particle a's rates (the self term and the per-particle sources
+    /// are the caller's): D rho/Dt, D u/Dt and D e/Dt from its pairs in `batch`.
+    pub fn pair_sums(
+        &mut self,
+        inputs: &RateInputs<'_, D>,
+        a: usize,
+        correction: Option<&Correction<D>>,
+        batch: &PairBatch<D>,
+        rate: &mut Rate<D>,
+    ) {
+        let fa = &inputs.factors[a];
+        self.resize(batch.len());
+        match correction {
+            Some(corr) => self.kinematics(fa, batch, |w, raw| corr.gradient(w, raw)),
+            None => self.kinematics(fa, batch, |_, raw| *raw),
+        }
+        self.models(inputs, fa, batch);
+        self.shares(fa, batch);
+        self.add_up(inputs, fa, batch, rate);
+    }
+
+    /// The gradient, u_ab . grad, u_ab . r_ab, 1 / (r^2 + eta^2) and the plain pressure
+    /// factor of every pair.
+    fn kinematics<G>(&mut self, fa: &ParticleFactor<D>, batch: &PairBatch<D>, gradient: G)
+    where
+        G: Fn(f64, &Vector<D>) -> Vector<D>,
+    {
+        let n = batch.len();
+        let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
+        let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
+        let v_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_b[i][..n]);
+        let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_viscous_b[i][..n]);
+        let (w, r_squared, h, pressure_half_b) = (
+            &batch.w[..n],
+            &batch.r_squared[..n],
+            &batch.h[..n],
+            &batch.pressure_half_b[..n],
+        );
+        let grad: [&mut [f64]; D] = self.grad.each_mut().map(|c| &mut c[..n]);
+        let (du_dot_grad, du_dot_dx, inverse_softened, pressure) = (
+            &mut self.du_dot_grad[..n],
+            &mut self.du_dot_dx[..n],
+            &mut self.inverse_softened[..n],
+            &mut self.pressure[..n],
+        );
+        for k in 0..n {
+            let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
+            let g = gradient(w[k], &raw);
+            let du: Vector<D> = std::array::from_fn(|i| fa.v[i] - v_b[i][k]);
+            let du_viscous: Vector<D> = std::array::from_fn(|i| fa.v[i] - v_viscous_b[i][k]);
+            let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
+            for i in 0..D {
+                grad[i][k] = g[i];
+            }
+            du_dot_grad[k] = dot(&du, &g);
+            du_dot_dx[k] = dot(&du_viscous, &d);
+            inverse_softened[k] = 1.0 / (r_squared[k] + ETA_SQUARED_OVER_H_SQUARED * h[k] * h[k]);
+            pressure[k] = pressure_factor(fa.pressure_half, pressure_half_b[k]);
+        }
+    }
+
+    /// The switched-on models' columns: repulsion (into the pressure factor), artificial
+    /// and physical viscosity, density diffusion; 0 for those that are off.
+    fn models(&mut self, inputs: &RateInputs<'_, D>, fa: &ParticleFactor<D>, batch: &PairBatch<D>) {
+        let n = batch.len();
+        let settings = inputs.settings;
+        let (h, rho_b, c_b) = (&batch.h[..n], &batch.rho_b[..n], &batch.c_b[..n]);
+        let (du_dot_dx, inverse_softened) = (&self.du_dot_dx[..n], &self.inverse_softened[..n]);
+        if let Some(rep) = settings.repulsion {
+            let (w, inverse_h, spacing_b) =
+                (&batch.w[..n], &batch.inverse_h[..n], &batch.spacing_b[..n]);
+            let pressure = &mut self.pressure[..n];
+            // (two loops: with the exponent's branch inside, the vector loop would call
+            // powf for every pair)
+            if rep.exponent == 1.0 {
+                for k in 0..n {
+                    let spacing = 0.5 * (fa.spacing + spacing_b[k]);
+                    let ratio = kernel_ratio::<D>(w[k], inverse_h[k], spacing);
+                    pressure[k] *= 1.0 + rep.zeta * ratio;
+                }
+            } else {
+                for k in 0..n {
+                    let spacing = 0.5 * (fa.spacing + spacing_b[k]);
+                    let ratio = kernel_ratio::<D>(w[k], inverse_h[k], spacing);
+                    pressure[k] *= 1.0 + rep.zeta * ratio.powf(rep.exponent);
+                }
+            }
+        }
+        let artificial = &mut self.artificial[..n];
+        match settings.artificial_viscosity {
+            Some(av) => {
+                let alpha_b = &batch.alpha_b[..n];
+                for k in 0..n {
+                    let strength = 0.5 * (fa.alpha + alpha_b[k]) / av.alpha;
+                    artificial[k] = strength
+                        * av.pi_from(
+                            h[k],
+                            0.5 * (fa.c + c_b[k]),
+                            0.5 * (fa.rho + rho_b[k]),
+                            du_dot_dx[k],
+                            inverse_softened[k],
+                        );
+                }
+            }
+            None => artificial.fill(0.0),
+        }
+        let viscous = &mut self.viscous[..n];
+        match settings.physical_viscosity {
+            Some(visc) => {
+                let inverse_density_b = &batch.inverse_density_b[..n];
+                for k in 0..n {
+                    viscous[k] = visc.pi_from(
+                        D,
+                        fa.inverse_density + inverse_density_b[k],
+                        fa.rho + rho_b[k],
+                        du_dot_dx[k],
+                        inverse_softened[k],
+                    );
+                }
+            }
+            None => viscous.fill(0.0),
+        }
+        let density_diffusion = &mut self.density_diffusion[..n];
+        match settings.density_diffusion {
+            Some(diffusion) => {
+                let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
+                let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
+                let volume_b = &batch.volume_b[..n];
+                for k in 0..n {
+                    let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
+                    let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
+                    density_diffusion[k] = diffusion.rate(
+                        h[k],
+                        0.5 * (fa.c + c_b[k]),
+                        fa.rho - rho_b[k],
+                        volume_b[k],
+                        dot(&d, &raw),
+                        inverse_softened[k],
+                    );
+                }
+            }
+            None => density_diffusion.fill(0.0),
+        }
+    }
+
+    /// Each pair's share of D rho_a/Dt, D u_a/Dt (before the wall contact) and D e_a/Dt.
+    fn shares(&mut self, fa: &ParticleFactor<D>, batch: &PairBatch<D>) {
+        let n = batch.len();
+        let (m_b, volume_b) = (&batch.m_b[..n], &batch.volume_b[..n]);
+        let grad: [&[f64]; D] = std::array::from_fn(|i| &self.grad[i][..n]);
+        let (du_dot_grad, pressure, artificial, viscous, density_diffusion) = (
+            &self.du_dot_grad[..n],
+            &self.pressure[..n],
+            &self.artificial[..n],
+            &self.viscous[..n],
+            &self.density_diffusion[..n],
+        );
+        let momentum: [&mut [f64]; D] = self.momentum.each_mut().map(|c| &mut c[..n]);
+        let (drho, energy) = (&mut self.drho[..n], &mut self.energy[..n]);
+        for k in 0..n {
+            let factor = pressure[k] + artificial[k] + viscous[k];
+            drho[k] = fa.rho * volume_b[k] * du_dot_grad[k] + density_diffusion[k];
+            for i in 0..D {
+                momentum[i][k] = m_b[k] * factor * grad[i][k];
+            }
+            energy[k] = 0.5 * m_b[k] * factor * du_dot_grad[k];
+        }
+    }
+
+    /// The sums, pair by pair in neighbour order; the wall pairs add the contact force and
+    /// the viscous work against the wall's mirrored velocity. One loop per sum: with all
+    /// of them in one loop the compiler kept D u/Dt in memory, and every pair waited on a
+    /// store and a load.
+    fn add_up(
+        &mut self,
+        inputs: &RateInputs<'_, D>,
+        fa: &ParticleFactor<D>,
+        batch: &PairBatch<D>,
+        rate: &mut Rate<D>,
+    ) {
+        let n = batch.len();
+        let mirrored = inputs.wall_viscous_velocity.is_some();
+        let (contact, wall_work) = (&mut self.contact[..n], &mut self.wall_work[..n]);
+        for k in 0..n {
+            (contact[k], wall_work[k]) = (0.0, 0.0);
+            if !batch.is_wall_b[k] {
+                continue;
+            }
+            if let Some(wall_contact) = inputs.settings.wall_contact {
+                contact[k] = wall_contact.coefficient(batch.r[k], batch.spacing_b[k]);
+            }
+            if mirrored {
+                let grad: Vector<D> = std::array::from_fn(|i| self.grad[i][k]);
+                let du: Vector<D> = std::array::from_fn(|i| fa.v[i] - batch.v_viscous_b[i][k]);
+                let correction = (self.artificial[k] + self.viscous[k])
+                    * (dot(&du, &grad) - self.du_dot_grad[k]);
+                wall_work[k] = 0.5 * batch.m_b[k] * correction;
+            }
+        }
+        let mut drho = rate.drho;
+        for share in &self.drho[..n] {
+            drho += share;
+        }
+        rate.drho = drho;
+        for i in 0..D {
+            let (momentum, dx) = (&self.momentum[i][..n], &batch.dx[i][..n]);
+            let mut dv = rate.dv[i];
+            for k in 0..n {
+                dv -= momentum[k] - contact[k] * dx[k];
+            }
+            rate.dv[i] = dv;
+        }
+        let (energy, is_wall) = (&self.energy[..n], &batch.is_wall_b[..n]);
+        let mut de = rate.de;
+        for k in 0..n {
+            de += energy[k];
+            if is_wall[k] && mirrored {
+                de += wall_work[k];
+            }
+        }
+        rate.de = de;
+    }
+}
