@@ -85,21 +85,6 @@ impl<const D: usize> PairBatch<D> {
         self.len == 0
     }
 
-    /// Gather the neighbours `neighbors` of particle a and compute their geometry.
-    /// `wall_viscous_velocity` (indexed like the particles) is what a wall neighbour shows
-    /// the viscous terms, when the walls are no-slip.
-    pub fn fill(
-        &mut self,
-        factors: &ParticleFactors<D>,
-        sbox: &SearchBox<D>,
-        a: usize,
-        neighbors: &[u32],
-        wall_viscous_velocity: Option<&[Vector<D>]>,
-    ) {
-        self.gather(factors, sbox, a, neighbors, wall_viscous_velocity);
-        self.geometry(factors[a].h, factors[a].inverse_h);
-    }
-
     fn resize(&mut self, n: usize) {
         self.len = n;
         for column in self
@@ -132,8 +117,11 @@ impl<const D: usize> PairBatch<D> {
         self.is_wall_b.resize(n, false);
     }
 
-    /// Copy each neighbour's data into the columns (plain loads and stores, in order).
-    fn gather(
+    /// Gather the neighbours `neighbors` of particle a and compute their geometry.
+    /// `wall_viscous_velocity` (indexed like the particles) is what a wall neighbour shows
+    /// the viscous terms, when the walls are no-slip.
+    /// The neighbours' data is copied into the columns by plain loads and stores, in order.
+    pub fn fill(
         &mut self,
         factors: &ParticleFactors<D>,
         sbox: &SearchBox<D>,
@@ -186,6 +174,7 @@ impl<const D: usize> PairBatch<D> {
             alpha_b[k] = fb.alpha;
             is_wall_b[k] = fb.is_wall;
         }
+        self.geometry(fa.h, fa.inverse_h);
     }
 
     /// r, h_ab, 1/h_ab, W and grad W of every pair: `PairGeometry::of` column-wise, with
