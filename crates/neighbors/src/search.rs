@@ -136,6 +136,16 @@ impl<const D: usize> NeighborSearch<D> {
         self.order.is_empty()
     }
 
+    /// The largest radius of the last build (0 before any): a query that must find every
+    /// point j with |x - x_j| < 0.5 (r + radii\[j\]) searches within 0.5 (r + max_radius).
+    pub fn max_radius(&self) -> f64 {
+        if self.order.is_empty() {
+            0.0
+        } else {
+            self.max_radius
+        }
+    }
+
     fn forget_build(&mut self) {
         self.grid = Grid::single_cell();
         self.cell_of.clear();

@@ -78,7 +78,11 @@ impl<const D: usize> Simulation<D> {
                 None
             };
             if let Some((quantity, value)) = finding {
-                if bad.is_empty() {
+                let in_zone = matches!(p.kind[i], ParticleKind::Inflow | ParticleKind::Outflow);
+                if bad.is_empty() && in_zone {
+                    // A zone particle's state is set by its condition, not by the rates.
+                    hint = "a zone particle's state comes from its zone's condition, extrapolated from the fluid next to the face: check that the condition's reference values match the flow there, and that the fluid next to the face is not much coarser than the zone particles (with h/dx of at least ~1.3 they see enough of it)";
+                } else if bad.is_empty() {
                     hint = match quantity {
                         "internal energy" => "a strong expansion or too little artificial viscosity at a shock; reduce time_step.cfl or raise physics.artificial_viscosity",
                         "density" => "particles pulled apart (tensile instability or a void) or a time step too large; reduce time_step.cfl, switch on physics.repulsion, or refine",
