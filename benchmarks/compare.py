@@ -8,10 +8,12 @@ the same number of steps.
 * throughflow: ``cases/cylinder_re40_nonreflecting.toml`` with ``setup.spacing_ratio = 1/nx``
   (cubic spline, h = 2 dx by default or ``--throughflow-h-over-dx``, Bonet-Lok correction,
   physical viscosity, repulsion, density diffusion, wall contact, Giles inlet and outlet,
-  two rate evaluations per step), timed inside the process over ``--steps`` steps after a
-  warm-up, with 1 and 2 threads.
+  two rate evaluations per step unless ``--throughflow-set time_step.scheme=one_evaluation``),
+  timed inside the process over ``--steps`` steps after a warm-up, with 1 and 2 threads.
 * PySPH 1.0b2's ``flow_past_cylinder_2d`` example (EDAC scheme, quintic spline, h = 1.2 dx,
-  support 3.6 dx, "donothing" inlet/outlet, predictor-corrector: two evaluations per step)
+  support 3.6 dx, "donothing" inlet/outlet; its EDAC scheme's default ``PECIntegrator``
+  predicts half a step with the old accelerations, evaluates once and corrects: **one**
+  evaluation per step, like throughflow's ``one_evaluation`` scheme)
   with ``--nx nx --lt 30 --wt 8`` (the same 15 D x 8 D channel), run by the PySPH
   interpreter given by ``--pysph-python`` (a benchmark-only virtual environment, see
   ``benchmarks/README.md``), with ``--no-openmp`` and with ``--openmp`` (2 threads). PySPH's

@@ -13,6 +13,8 @@ particle counts, but every cost (neighbours, zones, walls) is in it.
     python benchmarks/graded_cost.py --steps 2 --repeat 1   # a smoke run
     python benchmarks/graded_cost.py --graded-set setup.fine_half_width=1.25 \
         --graded-set setup.coarse_from=1.8                  # a narrower fine band
+    python benchmarks/graded_cost.py --cases cylinder_re100_graded cylinder_re100_graded \
+        --graded-set time_step.scheme=one_evaluation        # A/B of an override, one case
 """
 
 from __future__ import annotations
@@ -70,22 +72,24 @@ def main() -> None:
                         metavar="KEY=VALUE", help="an override of the graded case's keys")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
-    best: dict[str, dict] = {}
+    # Keyed by role, not name: the same case file may be given twice (A/B of an override).
+    best: list[dict | None] = [None, None]
     for _ in range(args.repeat):
-        for name in args.cases:
-            overrides = args.overrides if name == args.cases[0] else []
+        for role, name in enumerate(args.cases):
+            overrides = args.overrides if role == 0 else []
             r = run_worker(name, args.steps, args.threads, overrides)
-            print(f"  {name}: {r['n']} particles, {r['particle_steps_per_second']:.3e} "
+            label = f"{name} {' '.join(overrides)}".strip()
+            print(f"  {label}: {r['n']} particles, {r['particle_steps_per_second']:.3e} "
                   f"particle-steps/s, {r['seconds_per_unit_time']:.1f} s per D/U", flush=True)
-            if name not in best or r["seconds"] < best[name]["seconds"]:
-                best[name] = r
-    graded, uniform = (best[name] for name in args.cases)
+            if best[role] is None or r["seconds"] < best[role]["seconds"]:
+                best[role] = r
+    graded, uniform = best
     ratio = graded["seconds_per_unit_time"] / uniform["seconds_per_unit_time"]
     print(f"graded / uniform cost per D/U: {ratio:.3f} (particles {graded['n']} / "
           f"{uniform['n']} = {graded['n'] / uniform['n']:.3f}; dt {graded['dt']:.3g} / "
           f"{uniform['dt']:.3g})")
     if args.json:
-        args.json.write_text(json.dumps({"runs": list(best.values()), "cost_ratio": ratio},
+        args.json.write_text(json.dumps({"runs": best, "cost_ratio": ratio},
                                         indent=1) + "\n")
 
 
