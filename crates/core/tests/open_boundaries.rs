@@ -5,39 +5,50 @@
 mod common;
 
 use throughflow_core::boundary::conditions::characteristic::{characteristics, primitives};
-use throughflow_core::boundary::conditions::{PrescribedInflow, PrescribedOutflow};
+use throughflow_core::boundary::conditions::{
+    GilesInflow, GilesOutflow, GilesReference, PrescribedInflow, PrescribedOutflow,
+};
 use throughflow_core::boundary::{Condition, TimeSeries, Zone, ZoneKind};
 use throughflow_core::diagnostics::global_sums;
-use throughflow_core::settings::{ArtificialViscosity, KernelCorrection};
+use throughflow_core::settings::{ArtificialViscosity, KernelCorrection, StepScheme};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulation};
 
 const GAMMA: f64 = 1.4;
 
-fn zones_1d(length: f64, domain: f64, u: f64, t: f64, p: f64) -> Vec<Zone<1>> {
+/// An inlet at x = 0 and an outlet at x = `domain`, both `length` long.
+fn channel_zones(
+    length: f64,
+    domain: f64,
+    inflow: Condition<1>,
+    outflow: Condition<1>,
+) -> Vec<Zone<1>> {
+    let zone = |name: &str, kind, face, normal, condition| Zone {
+        name: name.into(),
+        kind,
+        face_point: [face],
+        normal: [normal],
+        length,
+        condition,
+    };
     vec![
-        Zone {
-            name: "inlet".into(),
-            kind: ZoneKind::Inflow,
-            face_point: [0.0],
-            normal: [1.0],
-            length,
-            condition: Condition::PrescribedInflow(PrescribedInflow {
-                velocity: [u],
-                temperature: TimeSeries::Constant(t),
-            }),
-        },
-        Zone {
-            name: "outlet".into(),
-            kind: ZoneKind::Outflow,
-            face_point: [domain],
-            normal: [-1.0],
-            length,
-            condition: Condition::PrescribedOutflow(PrescribedOutflow {
-                pressure: TimeSeries::Constant(p),
-                extrapolate_others: false,
-            }),
-        },
+        zone("inlet", ZoneKind::Inflow, 0.0, 1.0, inflow),
+        zone("outlet", ZoneKind::Outflow, domain, -1.0, outflow),
     ]
+}
+
+fn zones_1d(length: f64, domain: f64, u: f64, t: f64, p: f64) -> Vec<Zone<1>> {
+    channel_zones(
+        length,
+        domain,
+        Condition::PrescribedInflow(PrescribedInflow {
+            velocity: [u],
+            temperature: TimeSeries::Constant(t),
+        }),
+        Condition::PrescribedOutflow(PrescribedOutflow {
+            pressure: TimeSeries::Constant(p),
+            extrapolate_others: false,
+        }),
+    )
 }
 
 #[test]
@@ -294,15 +305,16 @@ fn a_domain_that_drains_empty_is_an_error_not_a_silent_run() {
     assert!(sim.time() < 1.0, "it ran on to t = {}", sim.time());
 }
 
-/// A 1D channel with a velocity bump travelling out, births and removals at both zones.
-fn bumped_channel() -> Simulation<1> {
+/// A 1D channel's particles (dx 0.01, h 0.017, u 0.1, zones 0.04 long) with a velocity bump
+/// at `bump` travelling out.
+fn bumped_particles(bump: f64) -> Particles<1> {
     let (dx, h, u, length): (f64, f64, f64, f64) = (0.01, 0.017, 0.1, 0.04);
     let mut particles = Particles::<1>::new();
     for i in 0..((1.0 + 2.0 * length) / dx).round() as usize {
         let x: f64 = -length + (i as f64 + 0.5) * dx;
         particles.push(ParticleInit {
             x: [x],
-            v: [u + 0.01 * (-((x - 0.5) / 0.1).powi(2)).exp()],
+            v: [u + 0.01 * (-((x - bump) / 0.1).powi(2)).exp()],
             rho: 1.0,
             e: 1.0 / (GAMMA - 1.0),
             m: dx,
@@ -310,14 +322,19 @@ fn bumped_channel() -> Simulation<1> {
             kind: ParticleKind::Fluid,
         });
     }
+    particles
+}
+
+/// The bumped channel with prescribed zones, births and removals at both.
+fn bumped_channel() -> Simulation<1> {
     let mut settings = common::settings(KernelCorrection::BonetLok);
     settings.artificial_viscosity = Some(ArtificialViscosity {
         alpha: 0.1,
         beta: 0.0,
         switch: None,
     });
-    let zones = zones_1d(length, 1.0, u, 1.0, 1.0);
-    Simulation::with_zones(particles, settings, SearchBox::open(), zones).unwrap()
+    let zones = zones_1d(0.04, 1.0, 0.1, 1.0, 1.0);
+    Simulation::with_zones(bumped_particles(0.5), settings, SearchBox::open(), zones).unwrap()
 }
 
 #[test]
@@ -397,4 +414,65 @@ fn the_particle_limit_is_an_error_naming_its_key() {
         n + 4,
         "stopped at the first birth past the limit"
     );
+}
+
+/// The bumped channel of `bumped_channel` with Giles inlet and outlet and `scheme`.
+fn giles_channel(scheme: StepScheme) -> (Simulation<1>, Vec<Zone<1>>) {
+    let (u, length) = (0.1, 0.04);
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.time_step.scheme = scheme;
+    let reference = || GilesReference {
+        density: TimeSeries::Constant(1.0),
+        velocity: TimeSeries::Constant(u),
+        pressure: TimeSeries::Constant(1.0),
+    };
+    let zones = channel_zones(
+        length,
+        1.0,
+        Condition::GilesInflow(GilesInflow {
+            reference: reference(),
+            tangential_velocity: [0.0],
+        }),
+        Condition::GilesOutflow(GilesOutflow {
+            reference: reference(),
+            sigma: 0.0,
+            relaxation_length: 1.0,
+            incoming: 0.0,
+        }),
+    );
+    let particles = bumped_particles(0.7);
+    let sim =
+        Simulation::with_zones(particles, settings, SearchBox::open(), zones.clone()).unwrap();
+    (sim, zones)
+}
+
+#[test]
+fn zone_particles_end_every_step_in_their_conditions_state() {
+    // With either scheme a step ends with the zone particles holding what their condition
+    // makes of the interior, not that plus a correction from their own rates (which for a
+    // zone particle with few neighbours are unbounded). A simulation built from the end
+    // state applies the conditions afresh; the zone particles must not move.
+    for scheme in [StepScheme::OneEvaluation, StepScheme::TwoEvaluations] {
+        let (mut sim, zones) = giles_channel(scheme);
+        sim.advance(1.0, Some(300)).unwrap();
+        let end = sim.particles().clone();
+        let fresh = Simulation::with_zones(
+            end.clone(),
+            sim.settings().clone(),
+            SearchBox::open(),
+            zones,
+        )
+        .unwrap();
+        let again = fresh.particles();
+        let mut worst: f64 = 0.0;
+        for i in 0..end.len() {
+            if matches!(end.kind[i], ParticleKind::Inflow | ParticleKind::Outflow) {
+                worst = worst
+                    .max((again.rho[i] - end.rho[i]).abs())
+                    .max((again.v[i][0] - end.v[i][0]).abs())
+                    .max((again.e[i] - end.e[i]).abs() / end.e[i]);
+            }
+        }
+        assert!(worst < 1e-13, "{scheme:?}: zone states moved by {worst:e}");
+    }
 }

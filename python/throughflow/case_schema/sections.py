@@ -149,8 +149,8 @@ class TimeStepSettings(CaseModel):
     scheme: Literal["two_evaluations", "one_evaluation"] = Field(
         default="two_evaluations",
         description="two_evaluations re-evaluates the rates at the corrected state each step "
-        "(velocity Verlet proper); one_evaluation halves the cost but needs viscous <= 1/16 "
-        "and lets undamped sound waves grow slightly",
+        "(velocity Verlet proper); one_evaluation costs about 0.6 of it but needs viscous <= "
+        "1/16 and lets undamped sound waves grow slightly",
         examples=["two_evaluations"])
 
     cfl: float = Field(default=0.25, gt=0, le=1,

@@ -352,6 +352,16 @@ impl<const D: usize> Simulation<D> {
         self.previous_rates = previous;
         self.update_equation_of_state();
         self.pass_times.book(Pass::Integrate, clock);
+        if !two && !self.zones.is_empty() {
+            // The zone particles end the step in their conditions' state of the corrected
+            // interior, as the second evaluation leaves them with two evaluations. Without
+            // this they keep the correction from their own rates, and those of a zone
+            // particle with two or three neighbours (a hole in the outflow zone) are
+            // unbounded: the 16 D Re = 100 run's outflow density went to -3 at t = 35.5.
+            let clock = Instant::now();
+            self.apply_conditions();
+            self.pass_times.book(Pass::ZoneConditions, clock);
+        }
         if two {
             // Rates of the corrected state at the same positions: the neighbour lists stand.
             let rates = self.rates_at_current_positions(true);
