@@ -63,11 +63,14 @@ TARGETS = {"min_periods": 10, "graded_st_rel": 0.02, "graded_cost_ratio": 1.0 / 
            "wide_st_rel": 0.02, "wide_cd_rel": 0.05, "graded_minutes": 30.0}
 
 
-def figures(summary: dict[str, Any], width: float) -> dict[str, Any]:
+def figures(summary: dict[str, Any], width: float, case: dict[str, Any]) -> dict[str, Any]:
+    """The issue's figures of one run; ``case`` is its resolved case tables (for the
+    stepping scheme, which the runs of the width study do not all share)."""
     keys = ("strouhal", "strouhal_crossings", "cd_mean", "cl_amplitude", "n_periods",
             "largest_hole_dx", "wall_seconds", "particle_steps_per_second", "n_particles",
-            "mass_budget_error", "particles_inside_body", "n_steps", "failed")
+            "mass_budget_error", "particles_inside_body", "n_steps", "failed", "t_end")
     out = {key: summary.get(key) for key in keys}
+    out["scheme"] = case.get("time_step", {}).get("scheme")
     out["width"] = width
     out["periodic_10"] = (summary.get("n_periods") or 0) >= TARGETS["min_periods"]
     return out
@@ -171,7 +174,8 @@ def main() -> None:
             folder = args.from_runs / name
             if not (folder / "summary.json").exists():
                 continue
-            summary = load_run(folder).summary
+            loaded = load_run(folder)
+            summary, resolved = loaded.summary, loaded.case
             plot_dir = folder / "plots"
         else:
             case = load_case(REPO / "cases" / f"{name}.toml", args.overrides)
@@ -179,10 +183,10 @@ def main() -> None:
             print(f"running {name}", flush=True)
             result = run(case, out_dir=out, progress=sys.stderr.isatty(),
                          raise_on_failure=False)
-            summary = result.summary
+            summary, resolved = result.summary, case.to_dict()
             plot_dir = out / "plots" if out is not None else None
         width = float(load_case(REPO / "cases" / f"{name}.toml").setup.width)
-        results[name] = figures(summary, width)
+        results[name] = figures(summary, width, resolved)
         histories[name] = np.array(summary.get("cd_history") or [], float).reshape(-1, 3)
         if name == CASES[0] and plot_dir is not None:
             for picture in ("speed.png", "material.png"):
