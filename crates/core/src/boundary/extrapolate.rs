@@ -137,14 +137,16 @@ pub fn interior_state<const D: usize>(
     sbox.wrap(&mut face);
     // First with the particle's own h: the common case, a particle as fine as the interior
     // next to the face, and the cheapest query.
-    face_samples(interior, &face, hi, false, scratch);
+    let own = CubicSpline::<D>::support(hi);
+    face_samples(interior, &face, own, |_| hi, scratch);
     let mut linear = fits_linear(scratch);
     // A fine particle beside a coarser interior (one carried across graded rows) sees only
     // two or three of the coarse particles with its own h: then the samples take the
     // symmetric h_ab of the neighbour search, as at the particle, which reaches a full
     // half-support of them. Only done when some particle is coarser than this one.
-    if !linear && search.max_radius() > CubicSpline::<D>::support(hi) {
-        face_samples(interior, &face, hi, true, scratch);
+    if !linear && search.max_radius() > own {
+        let reach = 0.5 * (own + search.max_radius());
+        face_samples(interior, &face, reach, |hb| 0.5 * (hi + hb), scratch);
         linear = fits_linear(scratch);
     }
     // A support too thin or too one-sided for a linear fit still has a kernel-weighted
@@ -160,14 +162,13 @@ pub fn interior_state<const D: usize>(
     (None, Support::None)
 }
 
-/// The fluid particles round the face point as RKPM samples for a zone particle of
-/// smoothing length `hi`: each weighted with `hi`, or with the symmetric (hi + h_b) / 2
-/// when `symmetric` (the query then reaches as far as the largest h needs).
+/// The fluid particles within `reach` of the face point as RKPM samples, each weighted
+/// with the smoothing length `kernel_h(h_b)` and kept only inside that kernel's support.
 fn face_samples<const D: usize>(
     interior: &Interior<'_, D>,
     face: &Vector<D>,
-    hi: f64,
-    symmetric: bool,
+    reach: f64,
+    kernel_h: impl Fn(f64) -> f64,
     scratch: &mut Scratch<D>,
 ) {
     let Interior {
@@ -179,18 +180,8 @@ fn face_samples<const D: usize>(
     scratch.samples.clear();
     scratch.indices.clear();
     let (samples, indices) = (&mut scratch.samples, &mut scratch.indices);
-    let own = CubicSpline::<D>::support(hi);
-    let reach = if symmetric {
-        0.5 * (own + search.max_radius())
-    } else {
-        own
-    };
     search.for_each_within(face, reach, |b, _, distance| {
-        let h = if symmetric {
-            0.5 * (hi + particles.h[b])
-        } else {
-            hi
-        };
+        let h = kernel_h(particles.h[b]);
         if particles.kind[b] == ParticleKind::Fluid && distance < CubicSpline::<D>::support(h) {
             samples.push(RkpmSample {
                 offset: sbox.displacement(&particles.x[b], face),
@@ -271,9 +262,9 @@ mod tests {
     }
 
     /// Coarse interior particles (spacing 0.15, h = 0.3, jittered by up to 0.25 dx) in
-    /// `columns` columns, the first 0.12 from the face (its particles have just left), with u = 1 + noise * n_b (n_b a deterministic
-    /// pattern in [-1, 1] picked by `pattern`), and one fine zone particle (h = 0.117) 1.04
-    /// deep: the particle of the failed 16 D Re = 100 run, whose own support reaches only
+    /// `columns` columns, the first 0.12 from the face (its particles have just left), with
+    /// u = 1 + noise * n_b (n_b a deterministic pattern in [-1, 1] picked by `pattern`), and
+    /// one fine zone particle (h = 0.117) 1.04 deep: the particle of the failed 16 D Re = 100 run, whose own support reaches only
     /// a few of the coarse interior particles at its face point.
     fn graded_outlet(columns: usize, noise: f64, pattern: usize) -> (Particles<2>, usize) {
         let dx = 0.15;
