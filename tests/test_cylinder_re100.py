@@ -104,7 +104,9 @@ def test_a_short_run_has_the_shedding_keys() -> None:
 
 
 def test_the_start_perturbation_is_a_small_bump_in_the_near_wake() -> None:
-    case = case_file("cylinder_re100_graded", *COARSE)
+    # (the case file adds it at t = 8; perturbation_time = 0 puts it in the initial state)
+    case = case_file("cylinder_re100_graded", *COARSE, "setup.start_perturbation=0.1",
+                     "setup.perturbation_time=0")
     state = case.setup_spec.make_initial(case)
     vy = state.v[:, 1]
     peak = np.argmax(vy)
@@ -113,3 +115,91 @@ def test_the_start_perturbation_is_a_small_bump_in_the_near_wake() -> None:
     assert np.all(vy >= 0) and np.all(vy[np.hypot(state.x[:, 0] - 1.5, state.x[:, 1]) > 2] < 1e-6)
     plain = case_file("cylinder_re100_graded", *COARSE, "setup.start_perturbation=0.0")
     assert np.all(plain.setup_spec.make_initial(plain).v[:, 1] == 0.0)
+
+
+def by_id(arrays: dict[str, np.ndarray], name: str) -> np.ndarray:
+    return arrays[name][np.argsort(arrays["id"])]
+
+
+def test_a_later_perturbation_is_added_once_at_its_time() -> None:
+    # the bump added at t = 0.02 instead of in the initial state: the runs agree bit for bit
+    # to that output, and a step later the difference is the bump
+    common = [*COARSE, "time.end=0.04", "time.output_interval=0.01", *NO_FILES]
+    late = throughflow.run(case_file("cylinder_re100_graded", *common,
+                                     "setup.start_perturbation=0.3",
+                                     "setup.perturbation_time=0.02"), progress=False)
+    plain = throughflow.run(case_file("cylinder_re100_graded", *common,
+                                      "setup.start_perturbation=0.0"), progress=False)
+    assert late.case.setup_spec.make_initial(late.case).v[:, 1].max() == 0.0
+    (_, before), (_, before_plain) = late.snapshots[2], plain.snapshots[2]
+    assert np.array_equal(by_id(before, "v"), by_id(before_plain, "v"))
+    (_, after), (_, after_plain) = late.snapshots[3], plain.snapshots[3]
+    fluid = by_id(after, "kind") == kind_codes()["fluid"]
+    x = by_id(after, "x")[fluid]
+    bump = 0.3 * np.exp(-np.sum(((x - [1.5, 0.0]) / 0.5) ** 2, axis=1))
+    dvy = (by_id(after, "v") - by_id(after_plain, "v"))[fluid, 1]
+    assert np.abs(dvy - bump).max() < 0.03  # one 0.01 D/U of evolution later
+    assert dvy.max() == pytest.approx(0.3, rel=0.05)
+
+
+def test_a_restart_after_the_perturbation_does_not_add_it_again(tmp_path) -> None:
+    # stopped (SIGINT) once a checkpoint is past the perturbation, continued with
+    # --restart: the same run bit for bit as one never stopped
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from throughflow.io import checkpoint as ckpt
+    from throughflow.io.run_dir import load_run
+
+    sets = [*COARSE, "time.end=0.6", "time.output_interval=0.05", "output.snapshot_every=1",
+            "output.paraview=false", "output.plots=false", "run.checkpoint_interval=0.05",
+            "setup.start_perturbation=0.3", "setup.perturbation_time=0.1", "run.threads=2"]
+    args = [a for s in sets for a in ("--set", s)]
+    path = str(ROOT / "cases" / "cylinder_re100_graded.toml")
+
+    def cli(*extra: str) -> subprocess.Popen:
+        return subprocess.Popen([sys.executable, "-m", "throughflow.cli", "run", path,
+                                 *extra, *args, "--no-progress"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+
+    reference = cli("--out", str(tmp_path / "reference"))
+    assert reference.wait(timeout=600) == 0, reference.stderr.read()
+    stopped = tmp_path / "stopped"
+    process = cli("--out", str(stopped))
+    deadline = time.monotonic() + 300
+    while True:
+        newest = ckpt.newest_checkpoint(stopped)
+        if newest is not None and ckpt.read_checkpoint(newest)[0]["time"] > 0.15:
+            break
+        assert process.poll() is None, "the run ended before a checkpoint past t = 0.15"
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=120) == 130
+    restarted = cli("--restart", str(stopped))
+    assert restarted.wait(timeout=600) == 0, restarted.stderr.read()
+    a = load_run(tmp_path / "reference").snapshot(-1).arrays
+    b = load_run(stopped).snapshot(-1).arrays
+    assert all(np.array_equal(a[name], b[name]) for name in a)
+
+
+def test_a_velocity_change_for_a_wall_particle_is_refused_with_its_kind() -> None:
+    from throughflow.runner import new_simulation
+
+    case = case_file("cylinder_re100_graded", *COARSE)
+    sim = new_simulation(case, case.setup_spec.make_initial(case), 1)
+    arrays = sim.arrays()
+    dv = np.zeros_like(arrays["v"])
+    wall = int(np.flatnonzero(arrays["kind"] == kind_codes()["wall"])[0])
+    dv[wall, 1] = 0.1
+    with pytest.raises(ValueError, match="only fluid particles"):
+        sim.add_fluid_velocity(dv)
+    with pytest.raises(ValueError, match="columns"):
+        sim.add_fluid_velocity(np.zeros((len(dv), 3)))
+    fluid = arrays["kind"] == kind_codes()["fluid"]
+    dv[:] = 0.0
+    dv[fluid, 0] = 0.25
+    sim.add_fluid_velocity(dv)
+    assert np.array_equal(sim.arrays()["v"], arrays["v"] + dv)

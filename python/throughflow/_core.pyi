@@ -53,6 +53,8 @@ class ParticleShiftingSettings(TypedDict):
     coefficient: float
     max_fraction: float
     near_walls: bool  # false: fluid particles with a wall neighbour are not shifted
+    # true: a shifted particle's v, rho and e follow it, f += dx . grad f
+    taylor_correction: bool
 
 class DuctAreaSettings(TypedDict):
     # A(x) and dA/dx at increasing x (cubic Hermite in between, constant beyond the ends).
@@ -226,6 +228,10 @@ class Simulation:
         """(N, dim) offsets x_m - x_i from each particle to its mirror point in the body's
         surface (read for wall particles only, in the current particle order): the viscous
         terms then see the fluid velocity at x_m reflected about the surface."""
+    def add_fluid_velocity(self, dv: npt.NDArray[np.float64]) -> None:
+        """Add the (N, dim) array ``dv`` to the velocities, in the current particle order
+        (that of ``arrays()``); its rows for particles other than fluid must be zero. A
+        set-up's perturbation in the middle of a run goes through here."""
     def set_max_particles(self, max: int | None = None) -> None:
         """Stop the run with :class:`SimulationError` when inflow births take the particle
         count above ``max``; ``None`` lifts the limit. Raises at once if already above."""

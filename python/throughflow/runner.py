@@ -304,7 +304,27 @@ def run(
             "solver_seconds": clock["solver_seconds"],
             "particle_steps": clock["particle_steps"],
             "pass_seconds": pass_seconds(),
+            "perturbations_applied": applied["count"],
             "wall_seconds": clock["earlier_wall_seconds"] + wallclock.perf_counter() - started})
+
+    # The set-up's velocity changes during the run, in time order; a restart knows how
+    # many its run had applied.
+    perturbations = sorted(setup.perturbations(case), key=lambda p: p.time)
+    applied = {"count": runner_state.get("perturbations_applied", 0)}
+
+    def apply_due_perturbations() -> None:
+        while (applied["count"] < len(perturbations)
+               and sim.time >= perturbations[applied["count"]].time):
+            sim.add_fluid_velocity(np.ascontiguousarray(
+                perturbations[applied["count"]].velocity(sim.arrays()), dtype=np.float64))
+            applied["count"] += 1
+
+    def advance_to(t_out: float) -> float:
+        """The next time to stop at: the output time or an earlier perturbation's."""
+        apply_due_perturbations()
+        if applied["count"] < len(perturbations):
+            return min(t_out, perturbations[applied["count"]].time)
+        return t_out
 
     first_output = runner_state.get("next_output", 0)
     if resume is not None:
@@ -324,7 +344,7 @@ def run(
                     n_particles = sim.n_particles
                     tick = wallclock.perf_counter()
                     try:
-                        taken = sim.advance(until=t_out,
+                        taken = sim.advance(until=advance_to(t_out),
                                             max_steps=case.time.progress_every_steps)
                     finally:
                         clock["solver_seconds"] += wallclock.perf_counter() - tick

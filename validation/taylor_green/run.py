@@ -51,7 +51,7 @@ def settings(reynolds: float, zeta: float, shifting: float | None) -> dict[str, 
     s["repulsion"] = None if zeta == 0 else dict(s["repulsion"], zeta=zeta)
     s["particle_shifting"] = (None if shifting is None
                               else {"coefficient": shifting, "max_fraction": 0.1,
-                                    "near_walls": True})
+                                    "near_walls": True, "taylor_correction": False})
     return s
 
 

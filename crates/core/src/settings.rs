@@ -60,6 +60,9 @@ pub struct ParticleShifting {
     pub max_fraction: f64,
     /// Whether fluid particles with a wall neighbour are shifted too.
     pub near_walls: bool,
+    /// Whether a shifted particle's velocity, density and energy follow it by a
+    /// first-order Taylor step.
+    pub taylor_correction: bool,
 }
 
 /// Fluid-wall contact force (Monaghan 1994), physics/wall_contact.rs.

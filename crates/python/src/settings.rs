@@ -105,6 +105,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
                 coefficient: required(&t, "coefficient")?,
                 max_fraction: required(&t, "max_fraction")?,
                 near_walls: required(&t, "near_walls")?,
+                taylor_correction: required(&t, "taylor_correction")?,
             })
         })
         .transpose()?;

@@ -229,6 +229,18 @@ impl PySimulation {
         self.pool.current_num_threads()
     }
 
+    /// Add an (N, dim) float64 array to the fluid particles' velocities (see `_core.pyi`).
+    fn add_fluid_velocity(&mut self, dv: numpy::PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+        let view = dv.as_array();
+        check_columns("add_fluid_velocity", &view, self.dim())?;
+        match &mut self.sim {
+            AnySimulation::D1(s) => s.add_fluid_velocity(&rows::<1>(&view)),
+            AnySimulation::D2(s) => s.add_fluid_velocity(&rows::<2>(&view)),
+            AnySimulation::D3(s) => s.add_fluid_velocity(&rows::<3>(&view)),
+        }
+        .map_err(to_py_err)
+    }
+
     /// Measure the wall force's pressure part from `gauge` (see `_core.pyi`).
     fn set_wall_force_gauge(&mut self, gauge: f64) -> PyResult<()> {
         dispatch!(&mut self.sim, s => s.set_wall_force_gauge(gauge)).map_err(to_py_err)
@@ -240,28 +252,13 @@ impl PySimulation {
         offsets: numpy::PyReadonlyArray2<'_, f64>,
     ) -> PyResult<()> {
         let view = offsets.as_array();
-        let dim = self.dim();
-        if view.ncols() != dim {
-            return Err(PyValueError::new_err(format!(
-                "set_wall_mirror_offsets: the array has {} columns; the simulation is {dim}-dimensional",
-                view.ncols()
-            )));
-        }
-        macro_rules! set {
-            ($s:expr, $d:literal) => {{
-                let rows: Vec<[f64; $d]> = view
-                    .rows()
-                    .into_iter()
-                    .map(|r| std::array::from_fn(|k| r[k]))
-                    .collect();
-                $s.set_wall_mirror_offsets(&rows).map_err(to_py_err)
-            }};
-        }
+        check_columns("set_wall_mirror_offsets", &view, self.dim())?;
         match &mut self.sim {
-            AnySimulation::D1(s) => set!(s, 1),
-            AnySimulation::D2(s) => set!(s, 2),
-            AnySimulation::D3(s) => set!(s, 3),
+            AnySimulation::D1(s) => s.set_wall_mirror_offsets(&rows::<1>(&view)),
+            AnySimulation::D2(s) => s.set_wall_mirror_offsets(&rows::<2>(&view)),
+            AnySimulation::D3(s) => s.set_wall_mirror_offsets(&rows::<3>(&view)),
         }
+        .map_err(to_py_err)
     }
 
     #[pyo3(signature = (until, max_steps=None))]
@@ -377,4 +374,28 @@ fn force_dict<'py, const D: usize>(
     f.set_item("viscous", force.viscous.to_vec())?;
     f.set_item("artificial", force.artificial.to_vec())?;
     Ok(f)
+}
+
+/// An (N, dim) array must have the simulation's dimension as its column count.
+fn check_columns(
+    method: &str,
+    view: &numpy::ndarray::ArrayView2<'_, f64>,
+    dim: usize,
+) -> PyResult<()> {
+    if view.ncols() == dim {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{method}: the array has {} columns; the simulation is {dim}-dimensional",
+            view.ncols()
+        )))
+    }
+}
+
+/// The rows of an (N, D) array as points.
+fn rows<const D: usize>(view: &numpy::ndarray::ArrayView2<'_, f64>) -> Vec<[f64; D]> {
+    view.rows()
+        .into_iter()
+        .map(|r| std::array::from_fn(|k| r[k]))
+        .collect()
 }

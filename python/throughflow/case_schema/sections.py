@@ -123,6 +123,12 @@ class ParticleShifting(CaseModel):
                              description="shift fluid particles within a support of a wall too "
                                          "(false: they keep their positions)",
                              examples=[True])
+    taylor_correction: bool = Field(
+        default=False,
+        description="carry a shifted particle's velocity, density and energy to its new "
+                    "position, f += delta x . grad f (Lind et al. 2012); false: it keeps "
+                    "them, which conserves momentum and energy exactly",
+        examples=[False])
 
 
 class PhysicsSettings(CaseModel):

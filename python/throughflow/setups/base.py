@@ -82,6 +82,20 @@ def _no_problems(case: Case) -> list[Problem]:
 
 
 @dataclass(frozen=True)
+class Perturbation:
+    """A change a set-up makes to the fluid velocity in the middle of a run (a shedding
+    trigger): at ``time`` the runner adds ``velocity(arrays)``, an (N, dim) array in the
+    order of ``Simulation.arrays()`` (zero rows for particles other than fluid)."""
+
+    time: float
+    velocity: Callable[[dict[str, np.ndarray]], FloatArray]
+
+
+def _no_perturbations(case: Case) -> list[Perturbation]:
+    return []
+
+
+@dataclass(frozen=True)
 class Setup:
     """One entry of the set-up registry."""
 
@@ -92,6 +106,8 @@ class Setup:
     plot: Callable[[RunResult, Path], list[Path]]
     check: Callable[[Case], list[Problem]] = _no_problems  # checks across tables
     snapshot_fields: tuple[str, ...] = ()  # arrays summarize needs at every output time
+    # velocity changes during the run, applied by the runner at their times (t > 0)
+    perturbations: Callable[[Case], list[Perturbation]] = _no_perturbations
 
 
 @functools.cache

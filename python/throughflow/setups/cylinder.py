@@ -48,7 +48,7 @@ from throughflow.case_schema.base import CaseModel
 from throughflow.case_schema.errors import Problem
 from throughflow.geometry.cylinder import FLUID_LATTICE, CylinderParticles, cylinder_particles
 from throughflow.geometry.lattice import graded_spacing
-from throughflow.setups.base import InitialState, Setup, internal_energy, kind_codes
+from throughflow.setups.base import InitialState, Perturbation, Setup, internal_energy, kind_codes
 
 if TYPE_CHECKING:
     from throughflow.case import Case
@@ -118,6 +118,11 @@ class CylinderParams(CaseModel):
                     "(Gaussian, 0.5 D wide, 1.5 D behind the body): it breaks the mirror "
                     "symmetry so that shedding starts sooner, and is carried away with the "
                     "start-up transient (0: none)", examples=[0.1])
+    perturbation_time: float = Field(
+        default=0.0, ge=0,
+        description="when the start_perturbation bump is added (in D / U): 0 puts it in the "
+                    "initial state; later it is added to the fluid particles' velocity then, "
+                    "when the symmetric wake it is to tip over has formed", examples=[10.0])
     average_from: float = Field(default=60.0, ge=0,
                                 description="the time (in D / U) from which the summary "
                                             "averages cp, Cd and the wake", examples=[60.0])
@@ -306,6 +311,33 @@ def zone_settings(case: Case) -> list[dict[str, Any]]:
     ]
 
 
+def _bump(case: Case, x: np.ndarray) -> np.ndarray:
+    """The transverse velocity of the start perturbation at the points ``x``."""
+    params: CylinderParams = case.setup
+    D = params.diameter
+    offset = (x[:, :2] - [PERTURBATION_CENTRE * D, 0.0]) / (PERTURBATION_WIDTH * D)
+    return params.start_perturbation * reference_state(case)["u"] * np.exp(
+        -np.sum(offset**2, axis=1))
+
+
+def perturbations(case: Case) -> list[Perturbation]:
+    """The start perturbation, when it comes after the start: added then to the fluid
+    particles' transverse velocity (the wake is near the body, so no zone particle is
+    touched; the bump is zero to round-off a body length away)."""
+    params: CylinderParams = case.setup
+    if params.start_perturbation == 0 or params.perturbation_time == 0:
+        return []
+    fluid = kind_codes()["fluid"]
+
+    def velocity(arrays: dict[str, np.ndarray]) -> np.ndarray:
+        dv = np.zeros_like(arrays["v"])
+        is_fluid = arrays["kind"] == fluid
+        dv[is_fluid, 1] = _bump(case, arrays["x"][is_fluid])
+        return dv
+
+    return [Perturbation(params.perturbation_time, velocity)]
+
+
 def make_initial(case: Case) -> InitialState:
     params: CylinderParams = case.setup
     ref = reference_state(case)
@@ -316,11 +348,8 @@ def make_initial(case: Case) -> InitialState:
     n = n_fluid + n_wall
     v = np.zeros((n, 2))
     v[:n_fluid, 0] = ref["u"]  # impulsive start; the walls are at rest
-    if params.start_perturbation > 0:
-        D = params.diameter
-        offset = (body.fluid - [PERTURBATION_CENTRE * D, 0.0]) / (PERTURBATION_WIDTH * D)
-        bump = np.exp(-np.sum(offset**2, axis=1))
-        v[:n_fluid, 1] = params.start_perturbation * ref["u"] * bump
+    if params.start_perturbation > 0 and params.perturbation_time == 0:
+        v[:n_fluid, 1] = _bump(case, body.fluid)
     rho = np.full(n, ref["rho"])
     codes = kind_codes()
     kind = np.concatenate([np.full(n_fluid, codes["fluid"], np.uint8),
@@ -371,4 +400,5 @@ SETUP = Setup(
     plot=_plot,
     check=check,
     snapshot_fields=SNAPSHOT_FIELDS,
+    perturbations=perturbations,
 )

@@ -21,6 +21,16 @@
 //! `near_walls` false, fluid particles within a support of a wall particle (any wall
 //! neighbour) do not move either: the wall's layered particles and its contact force set
 //! the near-wall layer, and the shift would work against them.
+//!
+//! With `taylor_correction` the moved particle's velocity, density and internal energy are
+//! carried to its new position by a first-order Taylor step, f += delta x . grad f (Lind et
+//! al. 2012), with grad f = B^-1 sum_b V_b (f_b - f_a) grad W_ab and
+//! B = sum_b V_b grad W_ab (x_b - x_a)^T, which is exact for linear fields on any
+//! neighbourhood. Why: without it the particle keeps its values, and where the shifts have
+//! a mean direction (a steady flow whose particles bunch in one place and thin in another)
+//! they act as an extra advection of every field by the shift velocity delta x / dt, whose
+//! size A U ||h grad C|| does not fall with the spacing. The price is exact conservation:
+//! sum m_a delta u_a is not zero, only second order in the shift.
 
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, SearchBox};
@@ -30,7 +40,89 @@ use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::ParticleShifting;
-use crate::vector::{norm, Vector};
+use crate::vector::{invert, mat_vec, norm, Vector};
+
+/// One particle's shift: the move, and (with the Taylor correction) the change of its
+/// velocity, density and internal energy that goes with it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shift<const D: usize> {
+    pub dx: Vector<D>,
+    pub dv: Vector<D>,
+    pub drho: f64,
+    pub de: f64,
+}
+
+impl<const D: usize> Shift<D> {
+    const NONE: Self = Self {
+        dx: [0.0; D],
+        dv: [0.0; D],
+        drho: 0.0,
+        de: 0.0,
+    };
+}
+
+/// A pivot below this fraction of B's largest entry leaves the values uncorrected (a
+/// particle whose neighbours lie on a line).
+const SINGULAR_TOLERANCE: f64 = 1e-6;
+
+/// The first-order gradients of velocity, density and energy at one particle, summed
+/// with the shift's own pair loop.
+struct FieldGradients<const D: usize> {
+    /// B = sum_b V_b grad W_ab (x_b - x_a)^T.
+    moment: [[f64; D]; D],
+    /// sum_b V_b (v_b - v_a)_k grad W_ab, one row per velocity component k.
+    velocity: [Vector<D>; D],
+    density: Vector<D>,
+    energy: Vector<D>,
+}
+
+impl<const D: usize> FieldGradients<D> {
+    fn new() -> Self {
+        Self {
+            moment: [[0.0; D]; D],
+            velocity: [[0.0; D]; D],
+            density: [0.0; D],
+            energy: [0.0; D],
+        }
+    }
+
+    /// Add neighbour b (`dx` = x_a - x_b, `grad` = grad W_ab, `volume` = V_b).
+    fn add(
+        &mut self,
+        p: &Particles<D>,
+        a: usize,
+        b: usize,
+        dx: &Vector<D>,
+        grad: &Vector<D>,
+        volume: f64,
+    ) {
+        let drho = p.rho[b] - p.rho[a];
+        let de = p.e[b] - p.e[a];
+        for i in 0..D {
+            let g = volume * grad[i];
+            for j in 0..D {
+                self.moment[i][j] -= g * dx[j];
+            }
+            for k in 0..D {
+                self.velocity[k][i] += g * (p.v[b][k] - p.v[a][k]);
+            }
+            self.density[i] += g * drho;
+            self.energy[i] += g * de;
+        }
+    }
+
+    /// The Taylor step of each field for the move `dx`; `None` for a singular B.
+    fn step(&self, dx: &Vector<D>) -> Option<(Vector<D>, f64, f64)> {
+        let inverse = invert(&self.moment, SINGULAR_TOLERANCE)?;
+        // grad f = B^-1 g, and the step is dx . grad f
+        let along = |g: &Vector<D>| {
+            let gradient = mat_vec(&inverse, g);
+            (0..D).map(|j| gradient[j] * dx[j]).sum::<f64>()
+        };
+        let dv = std::array::from_fn(|k| along(&self.velocity[k]));
+        Some((dv, along(&self.density), along(&self.energy)))
+    }
+}
 
 impl ParticleShifting {
     /// The shift of every particle (zero but for fluid particles) for a step of `dt`.
@@ -43,7 +135,7 @@ impl ParticleShifting {
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
         dt: f64,
-    ) -> Vec<Vector<D>> {
+    ) -> Vec<Shift<D>> {
         // the largest fluid speed (a max: the same for any thread count)
         let speed = (0..particles.len())
             .into_par_iter()
@@ -60,7 +152,7 @@ impl ParticleShifting {
             .into_par_iter()
             .map(|a| {
                 if particles.kind[a] != ParticleKind::Fluid || speed == 0.0 {
-                    return [0.0; D];
+                    return Shift::NONE;
                 }
                 let touches_wall = || {
                     neighbors
@@ -69,9 +161,10 @@ impl ParticleShifting {
                         .any(|&b| particles.kind[b as usize] == ParticleKind::Wall)
                 };
                 if !self.near_walls && touches_wall() {
-                    return [0.0; D];
+                    return Shift::NONE;
                 }
                 let mut grad_c = [0.0; D];
+                let mut fields = self.taylor_correction.then(FieldGradients::new);
                 for &b in neighbors.neighbors(a) {
                     let b = b as usize;
                     let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
@@ -82,6 +175,9 @@ impl ParticleShifting {
                     for k in 0..D {
                         grad_c[k] += volume[b] * grad[k];
                     }
+                    if let Some(fields) = fields.as_mut() {
+                        fields.add(particles, a, b, &dx, &grad, volume[b]);
+                    }
                 }
                 let scale = self.coefficient * particles.h[a] * speed * dt;
                 let mut shift = grad_c.map(|g| -scale * g);
@@ -90,22 +186,38 @@ impl ParticleShifting {
                 if length > cap {
                     shift = shift.map(|s| s * cap / length);
                 }
-                shift
+                let (dv, drho, de) = fields
+                    .and_then(|f| f.step(&shift))
+                    .unwrap_or(([0.0; D], 0.0, 0.0));
+                Shift {
+                    dx: shift,
+                    dv,
+                    drho,
+                    de,
+                }
             })
             .collect()
     }
 }
 
-/// Move the particles by their shifts.
-pub fn apply_shifts<const D: usize>(particles: &mut Particles<D>, shifts: &[Vector<D>]) {
-    particles
-        .x
-        .par_iter_mut()
+/// Move the particles by their shifts (and change their values by the Taylor steps).
+pub fn apply_shifts<const D: usize>(particles: &mut Particles<D>, shifts: &[Shift<D>]) {
+    let p = particles;
+    (
+        p.x.par_iter_mut(),
+        p.v.par_iter_mut(),
+        p.rho.par_iter_mut(),
+        p.e.par_iter_mut(),
+    )
+        .into_par_iter()
         .zip(shifts.par_iter())
-        .for_each(|(x, s)| {
+        .for_each(|((x, v, rho, e), s)| {
             for k in 0..D {
-                x[k] += s[k];
+                x[k] += s.dx[k];
+                v[k] += s.dv[k];
             }
+            *rho += s.drho;
+            *e += s.de;
         });
 }
 
@@ -149,12 +261,13 @@ mod tests {
         list
     }
 
-    fn shifts_of(p: &Particles<2>, sbox: &SearchBox<2>) -> Vec<Vector<2>> {
+    fn shifts_of(p: &Particles<2>, sbox: &SearchBox<2>) -> Vec<Shift<2>> {
         let list = neighbor_list(p, sbox);
         let shifting = ParticleShifting {
             coefficient: 2.0,
             max_fraction: 0.2,
             near_walls: true,
+            taylor_correction: false,
         };
         let mut factors = ParticleFactors::default();
         factors.update(p);
@@ -164,7 +277,10 @@ mod tests {
     #[test]
     fn a_regular_lattice_does_not_move() {
         let (p, sbox) = lattice(20, 0.0);
-        let worst = shifts_of(&p, &sbox).iter().map(norm).fold(0.0, f64::max);
+        let worst = shifts_of(&p, &sbox)
+            .iter()
+            .map(|s| norm(&s.dx))
+            .fold(0.0, f64::max);
         assert!(worst < 1e-14, "shift {worst:e} on a lattice");
     }
 
@@ -211,6 +327,7 @@ mod tests {
             coefficient: 2.0,
             max_fraction: 0.05,
             near_walls: true,
+            taylor_correction: false,
         };
         // a huge step: every shift is capped
         let mut factors = ParticleFactors::default();
@@ -218,8 +335,68 @@ mod tests {
         let worst = shifting
             .shifts(&p, &factors, &list, &sbox, 10.0)
             .iter()
-            .map(norm)
+            .map(|s| norm(&s.dx))
             .fold(0.0, f64::max);
         assert!(worst <= 0.05 * 0.05 * (1.0 + 1e-12), "shift {worst}");
+    }
+
+    #[test]
+    fn the_taylor_correction_carries_linear_fields_exactly() {
+        // v, rho and e linear in x: after the shift each particle holds the field's value
+        // at its new position, on a disordered lattice (interior particles, full support)
+        let (mut p, _) = lattice(20, 0.25);
+        let sbox = SearchBox::new([-1.0, -1.0], [2.0, 2.0], [false, false]).unwrap();
+        let field = |x: &Vector<2>| {
+            (
+                [
+                    0.3 + 0.7 * x[0] - 0.2 * x[1],
+                    -0.1 + 0.4 * x[0] + 0.9 * x[1],
+                ],
+                1.0 + 0.05 * x[0] - 0.03 * x[1],
+                2.0 - 0.4 * x[0] + 0.6 * x[1],
+            )
+        };
+        for a in 0..p.len() {
+            let (v, rho, e) = field(&p.x[a]);
+            (p.v[a], p.rho[a], p.e[a]) = (v, rho, e);
+        }
+        let list = neighbor_list(&p, &sbox);
+        let shifting = ParticleShifting {
+            coefficient: 2.0,
+            max_fraction: 0.2,
+            near_walls: true,
+            taylor_correction: true,
+        };
+        let mut factors = ParticleFactors::default();
+        factors.update(&p);
+        let shifts = shifting.shifts(&p, &factors, &list, &sbox, 0.01);
+        apply_shifts(&mut p, &shifts);
+        let mut worst: f64 = 0.0;
+        let mut moved: f64 = 0.0;
+        for a in 0..p.len() {
+            let inside = p.x[a].iter().all(|&x| (0.2..0.8).contains(&x));
+            if !inside {
+                continue;
+            }
+            moved = moved.max(norm(&shifts[a].dx));
+            let (v, rho, e) = field(&p.x[a]);
+            let error = (p.v[a][0] - v[0]).abs()
+                + (p.v[a][1] - v[1]).abs()
+                + (p.rho[a] - rho).abs()
+                + (p.e[a] - e).abs();
+            worst = worst.max(error);
+        }
+        assert!(moved > 1e-4, "the particles hardly moved ({moved:e})");
+        assert!(worst < 1e-12, "Taylor step off by {worst:e}");
+    }
+
+    #[test]
+    fn without_the_taylor_correction_values_stay() {
+        let (p, sbox) = lattice(20, 0.25);
+        let shifts = shifts_of(&p, &sbox);
+        assert!(shifts.iter().any(|s| norm(&s.dx) > 0.0));
+        assert!(shifts
+            .iter()
+            .all(|s| s.dv == [0.0; 2] && s.drho == 0.0 && s.de == 0.0));
     }
 }

@@ -266,6 +266,40 @@ impl<const D: usize> Simulation<D> {
     }
     /// Stop with `TooManyParticles` when births take the store above `max` particles (None
     /// lifts the limit). An error now if the store already holds more.
+    /// Add `dv[i]` to the velocity of particle i (in the store's current order, as
+    /// `particles()` gives it) where i is a fluid particle; other rows must be zero. A
+    /// set-up's perturbation in the middle of a run (a shedding trigger) goes through here.
+    pub fn add_fluid_velocity(&mut self, dv: &[[f64; D]]) -> Result<(), SimError> {
+        let p = &mut self.particles;
+        if dv.len() != p.len() {
+            return Err(SimError::InvalidInput(format!(
+                "velocity change: {} rows given for {} particles",
+                dv.len(),
+                p.len()
+            )));
+        }
+        for (i, change) in dv.iter().enumerate() {
+            if !change.iter().all(|v| v.is_finite()) {
+                return Err(SimError::InvalidInput(format!(
+                    "velocity change of particle {i} is not finite"
+                )));
+            }
+            if p.kind[i] != ParticleKind::Fluid && change.iter().any(|&v| v != 0.0) {
+                return Err(SimError::InvalidInput(format!(
+                    "velocity change of particle {i}: only fluid particles can be given one \
+                     (it is a {:?} particle)",
+                    p.kind[i]
+                )));
+            }
+        }
+        for (v, change) in p.v.iter_mut().zip(dv) {
+            for k in 0..D {
+                v[k] += change[k];
+            }
+        }
+        Ok(())
+    }
+
     pub fn set_max_particles(&mut self, max: Option<usize>) -> Result<(), SimError> {
         self.max_particles = max;
         self.check_particle_count()
