@@ -257,6 +257,18 @@ def plot(results: dict[str, StoredRun], ref: dict[str, Any], out_dir: Path) -> l
     return [str(p) for p in paths]
 
 
+def rms_cut_by_theta(tables: list[list[list[float]] | None]) -> dict[str, Any] | None:
+    """The cut of the cp RMS, prescribed over non-reflecting, from two [theta, cp, rms]
+    tables: of the means over theta (what ``cp_rms_mean`` compares), and its range over
+    theta (the paper's "1.7 to 8")."""
+    if not all(tables):
+        return None
+    prescribed, giles = (np.array(t)[:, 2] for t in tables)  # type: ignore[arg-type]
+    by_theta = prescribed / giles
+    return {"ratio": float(prescribed.mean() / giles.mean()),
+            "min_over_theta": float(by_theta.min()), "max_over_theta": float(by_theta.max())}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out-dir", type=Path, default=HERE)
@@ -291,6 +303,8 @@ def main() -> None:
                 results[name] = kept_run(name, previous)
     rms = [figures.get(n, {}).get("cp_rms_mean") for n in CASES]
     cut = rms[0] / rms[1] if all(v for v in rms) else None
+    cut_traction = rms_cut_by_theta([results[n].summary.get("cp_theta_traction") if n in results
+                                     else None for n in CASES])
     study = []
     if args.from_runs is not None:
         for name in (CASES[1], SHIFTING):
@@ -317,6 +331,7 @@ def main() -> None:
         "cp_rms_cut_nonreflecting_vs_prescribed": {"ratio": cut,
                                                    "met": cut is not None
                                                    and cut >= TARGETS["rms_cut"]},
+        "cp_rms_cut_traction": cut_traction,
         "resolution_study": study,
         "cp_theta": {name: r.summary.get("cp_theta") for name, r in results.items()},
         "cp_theta_traction": {name: r.summary.get("cp_theta_traction")
