@@ -114,10 +114,10 @@ class CylinderParams(CaseModel):
         examples=["shepard"])
     start_perturbation: float = Field(
         default=0.0, ge=0, le=0.5,
-        description="a transverse velocity bump in the initial state, as a fraction of U "
-                    "(Gaussian, 0.5 D wide, 1.5 D behind the body): it breaks the mirror "
-                    "symmetry so that shedding starts sooner, and is carried away with the "
-                    "start-up transient (0: none)", examples=[0.1])
+        description="a transverse velocity bump, as a fraction of U (Gaussian, 0.5 D wide, "
+                    "1.5 D behind the body), in the initial state or added at "
+                    "perturbation_time: it breaks the mirror symmetry so that shedding "
+                    "starts sooner (0: none)", examples=[0.1])
     perturbation_time: float = Field(
         default=0.0, ge=0,
         description="when the start_perturbation bump is added (in D / U): 0 puts it in the "
