@@ -16,6 +16,7 @@
 mod checkpoint;
 mod checks;
 mod conditions;
+mod inputs;
 mod pass_times;
 mod reorder;
 
@@ -229,77 +230,6 @@ impl<const D: usize> Simulation<D> {
     pub fn wall_particle_forces(&self) -> &[(u64, WallForce<D>)] {
         &self.wall_particle_forces
     }
-    /// Measure the wall force's pressure part from `gauge` (the free-stream pressure of a
-    /// body in a stream) from the next evaluation on; 0 (the default) is the absolute.
-    pub fn set_wall_force_gauge(&mut self, gauge: f64) -> Result<(), SimError> {
-        if !gauge.is_finite() {
-            return Err(SimError::InvalidInput(format!(
-                "the wall-force gauge pressure must be finite, not {gauge}"
-            )));
-        }
-        self.wall_force_gauge = gauge;
-        Ok(())
-    }
-    /// Give wall particles their mirror points in the body's surface: `offsets[i]` is
-    /// x_m - x_i for particle i in the current order (ignored for other kinds). The viscous
-    /// terms then see the fluid velocity reflected about the surface (boundary/wall.rs).
-    pub fn set_wall_mirror_offsets(&mut self, offsets: &[[f64; D]]) -> Result<(), SimError> {
-        let p = &self.particles;
-        if offsets.len() != p.len() {
-            return Err(SimError::InvalidInput(format!(
-                "wall mirror offsets: {} given for {} particles",
-                offsets.len(),
-                p.len()
-            )));
-        }
-        for (i, offset) in offsets.iter().enumerate() {
-            if p.kind[i] == ParticleKind::Wall {
-                if !offset.iter().all(|v| v.is_finite()) {
-                    return Err(SimError::InvalidInput(format!(
-                        "wall mirror offset of particle {i} is not finite"
-                    )));
-                }
-                self.wall_mirror_offset.insert(p.id[i], *offset);
-            }
-        }
-        Ok(())
-    }
-    /// Stop with `TooManyParticles` when births take the store above `max` particles (None
-    /// lifts the limit). An error now if the store already holds more.
-    /// Add `dv[i]` to the velocity of particle i (in the store's current order, as
-    /// `particles()` gives it) where i is a fluid particle; other rows must be zero. A
-    /// set-up's perturbation in the middle of a run (a shedding trigger) goes through here.
-    pub fn add_fluid_velocity(&mut self, dv: &[[f64; D]]) -> Result<(), SimError> {
-        let p = &mut self.particles;
-        if dv.len() != p.len() {
-            return Err(SimError::InvalidInput(format!(
-                "velocity change: {} rows given for {} particles",
-                dv.len(),
-                p.len()
-            )));
-        }
-        for (i, change) in dv.iter().enumerate() {
-            if !change.iter().all(|v| v.is_finite()) {
-                return Err(SimError::InvalidInput(format!(
-                    "velocity change of particle {i} is not finite"
-                )));
-            }
-            if p.kind[i] != ParticleKind::Fluid && change.iter().any(|&v| v != 0.0) {
-                return Err(SimError::InvalidInput(format!(
-                    "velocity change of particle {i}: only fluid particles can be given one \
-                     (it is a {:?} particle)",
-                    p.kind[i]
-                )));
-            }
-        }
-        for (v, change) in p.v.iter_mut().zip(dv) {
-            for k in 0..D {
-                v[k] += change[k];
-            }
-        }
-        Ok(())
-    }
-
     pub fn set_max_particles(&mut self, max: Option<usize>) -> Result<(), SimError> {
         self.max_particles = max;
         self.check_particle_count()
