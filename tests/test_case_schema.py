@@ -308,3 +308,21 @@ def test_absent_terms_are_none_in_the_settings() -> None:
     settings = physics_settings(case_from_dict(MINIMAL))
     assert settings["artificial_viscosity"] is None
     assert settings["physical_viscosity"] is None and settings["repulsion"] is None
+
+
+def test_heat_conduction_takes_its_conductivity_from_the_viscosity() -> None:
+    # K = k / c_v = gamma mu / Pr (physics/heat_conduction.rs); the stub names the key.
+    stub = ast.parse((ROOT / "python" / "throughflow" / "_core.pyi").read_text())
+    case = case_from_dict(MINIMAL, ["physics.physical_viscosity.mu=0.025",
+                                    "physics.heat_conduction.prandtl=0.71"])
+    settings = physics_settings(case)
+    assert set(settings["heat_conduction"]) == _typed_dict_keys(stub, "HeatConductionSettings")
+    assert settings["heat_conduction"]["conductivity"] == pytest.approx(
+        case.gas.gamma * 0.025 / 0.71, rel=1e-15)
+    assert physics_settings(case_from_dict(MINIMAL))["heat_conduction"] is None
+
+
+def test_heat_conduction_without_a_viscosity_says_the_fix() -> None:
+    error = rejected(minimal(physics={"heat_conduction": {"prandtl": 0.71}}))
+    assert error.keys == ["physics.heat_conduction"]
+    assert "[physics.physical_viscosity]" in str(error)

@@ -33,6 +33,9 @@ class RepulsionSettings(TypedDict):
 class DensityDiffusionSettings(TypedDict):
     delta: float  # Molteni-Colagrossi coefficient, 0 to 1
 
+class HeatConductionSettings(TypedDict):
+    conductivity: float  # K = k / c_v in D e/Dt = (1/rho) div(K grad e); gamma mu / Pr
+
 class WallContactSettings(TypedDict):
     strength: float  # D in D ((r0/r)^12 - (r0/r)^4) dx / r^2, a velocity squared
     range: float  # r0 / the wall particle's spacing
@@ -74,6 +77,7 @@ class PhysicsSettings(TypedDict):
     physical_viscosity: PhysicalViscositySettings | None
     repulsion: RepulsionSettings | None
     density_diffusion: DensityDiffusionSettings | None  # absent or None: off
+    heat_conduction: HeatConductionSettings | None  # absent or None: off
     wall_contact: WallContactSettings | None  # absent or None: off
     particle_shifting: ParticleShiftingSettings | None  # absent or None: off
     time_step: TimeStepSettings

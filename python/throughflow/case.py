@@ -101,6 +101,12 @@ def _cross_checks(case: Case) -> list[Problem]:
             f"{case.time.end:g}, more than the {MAX_OUTPUTS:,} a case may write: set "
             f"time.output_interval >= {case.time.end / MAX_OUTPUTS:.3g}, e.g. "
             f"{case.time.end / 100:g} for a hundred outputs"))
+    if case.physics.heat_conduction and not case.physics.physical_viscosity:
+        problems.append(Problem(
+            "physics.heat_conduction",
+            "physics.heat_conduction sets the conductivity from the viscosity (gamma mu / "
+            "Pr), but there is no [physics.physical_viscosity]: add one with its mu, or "
+            "remove [physics.heat_conduction]"))
     if case.time_step.dt_min >= case.time_step.dt_max:
         problems.append(Problem(
             "time_step.dt_min",

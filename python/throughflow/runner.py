@@ -51,7 +51,8 @@ if TYPE_CHECKING:
 # dt_max = inf in the case means "no cap"; the core takes a finite float.
 NO_DT_CAP = 1e300
 # Snapshot fields named with this prefix come from the core's per-wall-particle force
-# (``wall_force_id``, ``wall_force_pressure``, ``wall_force_viscous``, ``wall_force_artificial``).
+# (``wall_force_id``, ``wall_force_pressure``, ``wall_force_repulsion``, ``wall_force_viscous``,
+# ``wall_force_artificial``).
 WALL_FORCE_PREFIX = "wall_force_"
 
 
@@ -118,6 +119,9 @@ def physics_settings(case: Case) -> dict[str, Any]:
         "repulsion": physics.repulsion.model_dump() if physics.repulsion else None,
         "density_diffusion": physics.density_diffusion.model_dump()
         if physics.density_diffusion else None,
+        "heat_conduction": {"conductivity": case.gas.gamma * physics.physical_viscosity.mu
+                                            / physics.heat_conduction.prandtl}
+        if physics.heat_conduction and physics.physical_viscosity else None,
         "wall_contact": physics.wall_contact.model_dump() if physics.wall_contact else None,
         "particle_shifting": physics.particle_shifting.model_dump()
         if physics.particle_shifting else None,

@@ -88,6 +88,9 @@ def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
         out["cd"] = {"sph": cd, "reference": best["Cd"], "rel_error": error,
                      "met": abs(error) <= TARGETS["cd_rel"],
                      "sph_pressure": summary.get("cd_pressure"),
+                     # the repulsion and the wall contact force, apart from the pressure
+                     # since they had a part of their own (absent in older runs' summaries)
+                     "sph_repulsion": summary.get("cd_repulsion"),
                      "reference_pressure": best["Cd_pressure"],
                      "sph_viscous": summary.get("cd_viscous"),
                      "reference_viscous": best["Cd_viscous"]}

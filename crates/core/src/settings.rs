@@ -81,6 +81,15 @@ pub struct DensityDiffusion {
     pub delta: f64,
 }
 
+/// Heat conduction (Fourier's law; beyond the paper), physics/heat_conduction.rs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatConduction {
+    /// K = k / c_v, the thermal conductivity over the specific heat at constant volume
+    /// (a dynamic viscosity's units): D e/Dt = (1/rho) div(K grad e). For an ideal gas of
+    /// Prandtl number Pr, K = gamma mu / Pr.
+    pub conductivity: f64,
+}
+
 /// Largest stable viscous time-step coefficient (see `integrate::time_step`).
 pub const MAX_VISCOUS_COEFFICIENT: f64 = 1.0 / 16.0;
 
@@ -144,6 +153,8 @@ pub struct PhysicsSettings {
     pub repulsion: Option<Repulsion>,
     /// Beyond the paper: diffusion of particle-scale density noise.
     pub density_diffusion: Option<DensityDiffusion>,
+    /// Beyond the paper: heat conduction between fluid particles (adiabatic walls).
+    pub heat_conduction: Option<HeatConduction>,
     /// Beyond the paper: a contact force that keeps fluid out of walls.
     pub wall_contact: Option<WallContact>,
     /// Beyond the paper: fluid particles shifted down the concentration gradient each step.
@@ -231,6 +242,13 @@ impl PhysicsSettings {
                 d.delta >= 0.0 && d.delta <= 1.0,
                 "physics.density_diffusion.delta",
                 "must be in [0, 1] (0.1 is the usual value)",
+            )?;
+        }
+        if let Some(c) = self.heat_conduction {
+            require(
+                c.conductivity >= 0.0 && c.conductivity.is_finite(),
+                "physics.heat_conduction",
+                "the conductivity must be finite and >= 0 (set prandtl > 0)",
             )?;
         }
         if let Some(duct) = &self.duct {

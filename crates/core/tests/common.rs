@@ -53,6 +53,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         physical_viscosity: None,
         repulsion: None,
         density_diffusion: None,
+        heat_conduction: None,
         wall_contact: None,
         particle_shifting: None,
         time_step: TimeStepControl::default(),

@@ -10,7 +10,9 @@ use throughflow_core::boundary::wall_force::{wall_force, wall_particle_forces, W
 use throughflow_core::correction::BonetLok;
 use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::physics::RateInputs;
-use throughflow_core::settings::{KernelCorrection, PhysicalViscosity};
+use throughflow_core::settings::{
+    KernelCorrection, PhysicalViscosity, PhysicsSettings, Repulsion, WallContact,
+};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox};
 use throughflow_neighbors::brute_force_neighbor_list;
 
@@ -58,11 +60,22 @@ fn forces_on(
     correction: KernelCorrection,
     gauge: f64,
 ) -> (WallForce<2>, Vec<(u64, WallForce<2>)>) {
+    forces_with(particles, correction, gauge, |_| {})
+}
+
+/// As `forces_on`, with the settings changed by `adjust` first.
+fn forces_with(
+    particles: &Particles<2>,
+    correction: KernelCorrection,
+    gauge: f64,
+    adjust: impl Fn(&mut PhysicsSettings),
+) -> (WallForce<2>, Vec<(u64, WallForce<2>)>) {
     let sbox = SearchBox::new([0.0, 0.0], [0.0, 0.0], [false, false]).unwrap();
     let radii: Vec<f64> = particles.h.iter().map(|h| 2.0 * h).collect();
     let neighbors = brute_force_neighbor_list(&sbox, &particles.x, &radii).unwrap();
     let mut settings = common::settings(correction);
     settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    adjust(&mut settings);
     let mut bonet_lok = BonetLok::default();
     let kinds = &particles.kind;
     bonet_lok.compute(
@@ -105,6 +118,51 @@ fn uniform_pressure_gives_no_net_force() {
         );
         // At rest there is no viscous force.
         assert_eq!(f.viscous, [0.0, 0.0]);
+    }
+}
+
+#[test]
+fn the_repulsion_and_the_contact_force_have_a_part_of_their_own() {
+    // Both scale with the absolute pressure or the distance, not with the pressure field:
+    // the pressure part must be the same with them on or off, and the parts must add up to
+    // the force the fluid feels.
+    let mut particles = disk(4, 8, |x, _| 2.0 + 0.3 * x);
+    // (one fluid particle pushed within the contact force's range of the outer wall ring)
+    let first_fluid = particles
+        .kind
+        .iter()
+        .position(|k| *k == ParticleKind::Fluid)
+        .unwrap();
+    for k in 0..2 {
+        particles.x[first_fluid][k] *= (RADIUS - 0.1 * DX) / (RADIUS + 0.5 * DX);
+    }
+    let on = |s: &mut PhysicsSettings| {
+        s.repulsion = Some(Repulsion {
+            zeta: 0.05,
+            exponent: 1.0,
+        });
+        s.wall_contact = Some(WallContact {
+            strength: 4.0,
+            range: 0.9,
+        });
+    };
+    let (plain, plain_each) = forces_with(&particles, KernelCorrection::BonetLok, 2.0, |_| {});
+    let (with, with_each) = forces_with(&particles, KernelCorrection::BonetLok, 2.0, on);
+    assert_eq!(plain.repulsion, [0.0, 0.0]);
+    assert!(
+        with.repulsion[0].abs() > 1e-3,
+        "repulsion part {:?}",
+        with.repulsion
+    );
+    for ((_, a), (_, b)) in plain_each.iter().zip(&with_each) {
+        for k in 0..2 {
+            assert!((a.pressure[k] - b.pressure[k]).abs() <= 1e-14 * (1.0 + a.pressure[k].abs()));
+        }
+    }
+    let total = with.total();
+    for k in 0..2 {
+        let parts = with.pressure[k] + with.repulsion[k] + with.viscous[k] + with.artificial[k];
+        assert!((total[k] - parts).abs() < 1e-14);
     }
 }
 

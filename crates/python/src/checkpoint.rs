@@ -67,16 +67,22 @@ fn rows<const D: usize>(
         .collect())
 }
 
-fn force_rows<const D: usize>(f: &WallForce<D>) -> [[f64; D]; 3] {
-    [f.pressure, f.viscous, f.artificial]
+fn force_rows<const D: usize>(f: &WallForce<D>) -> [[f64; D]; 4] {
+    [f.pressure, f.viscous, f.artificial, f.repulsion]
 }
 
+/// Four rows; a checkpoint written before the repulsion had its own part has three, and
+/// its repulsion is inside the pressure row.
 fn force_from_rows<const D: usize>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<WallForce<D>> {
-    let r = rows::<D>(d, key, Some(3))?;
+    let r = match rows::<D>(d, key, Some(4)) {
+        Ok(r) => r,
+        Err(_) => rows::<D>(d, key, Some(3))?,
+    };
     Ok(WallForce {
         pressure: r[0],
         viscous: r[1],
         artificial: r[2],
+        repulsion: r.get(3).copied().unwrap_or([0.0; D]),
     })
 }
 

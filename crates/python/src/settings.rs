@@ -6,9 +6,9 @@ use pyo3::types::PyDict;
 use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
-    ArtificialViscosity, DensityDiffusion, KernelCorrection, ParticleShifting, PhysicalViscosity,
-    PhysicsSettings, Repulsion, SmoothingLength, StepScheme, TimeStepControl, ViscositySwitch,
-    WallContact,
+    ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, ParticleShifting,
+    PhysicalViscosity, PhysicsSettings, Repulsion, SmoothingLength, StepScheme, TimeStepControl,
+    ViscositySwitch, WallContact,
 };
 
 fn required<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -91,6 +91,13 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    let heat_conduction = optional_table(d, "heat_conduction")?
+        .map(|t| -> PyResult<_> {
+            Ok(HeatConduction {
+                conductivity: required(&t, "conductivity")?,
+            })
+        })
+        .transpose()?;
     let wall_contact = optional_table(d, "wall_contact")?
         .map(|t| -> PyResult<_> {
             Ok(WallContact {
@@ -152,6 +159,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         physical_viscosity,
         repulsion,
         density_diffusion,
+        heat_conduction,
         wall_contact,
         particle_shifting,
         time_step,

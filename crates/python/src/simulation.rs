@@ -294,7 +294,8 @@ impl PySimulation {
     }
 
     /// The force on each wall particle at the end of the last step (boundary/wall_force.rs):
-    /// {"id": (n,), "pressure": (n, D), "viscous": (n, D), "artificial": (n, D)}, wall
+    /// {"id": (n,), "pressure": (n, D), "repulsion": (n, D), "viscous": (n, D),
+    /// "artificial": (n, D)}, wall
     /// particles in index order; empty arrays before the first step.
     fn wall_particle_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         dispatch!(&self.sim, s => {
@@ -303,9 +304,11 @@ impl PySimulation {
             let ids: Vec<u64> = forces.iter().map(|(id, _)| *id).collect();
             d.set_item("id", numpy::PyArray1::from_vec(py, ids))?;
             let pressure: Vec<_> = forces.iter().map(|(_, f)| f.pressure).collect();
+            let repulsion: Vec<_> = forces.iter().map(|(_, f)| f.repulsion).collect();
             let viscous: Vec<_> = forces.iter().map(|(_, f)| f.viscous).collect();
             let artificial: Vec<_> = forces.iter().map(|(_, f)| f.artificial).collect();
             d.set_item("pressure", vectors_to_numpy(py, &pressure)?)?;
+            d.set_item("repulsion", vectors_to_numpy(py, &repulsion)?)?;
             d.set_item("viscous", vectors_to_numpy(py, &viscous)?)?;
             d.set_item("artificial", vectors_to_numpy(py, &artificial)?)?;
             Ok(d)
@@ -364,13 +367,14 @@ impl PySimulation {
     }
 }
 
-/// {"pressure", "viscous", "artificial"}, each a list of D components.
+/// {"pressure", "repulsion", "viscous", "artificial"}, each a list of D components.
 fn force_dict<'py, const D: usize>(
     py: Python<'py>,
     force: &throughflow_core::boundary::WallForce<D>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let f = PyDict::new(py);
     f.set_item("pressure", force.pressure.to_vec())?;
+    f.set_item("repulsion", force.repulsion.to_vec())?;
     f.set_item("viscous", force.viscous.to_vec())?;
     f.set_item("artificial", force.artificial.to_vec())?;
     Ok(f)

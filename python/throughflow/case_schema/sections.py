@@ -94,6 +94,18 @@ class DensityDiffusion(CaseModel):
                          examples=[0.1])
 
 
+class HeatConduction(CaseModel):
+    """``[physics.heat_conduction]``: Fourier heat conduction between fluid particles
+    (beyond the paper, whose model conducts no heat), with the conductivity of a gas of
+    Prandtl number ``prandtl``: K = k / c_v = gamma mu / Pr. Walls are adiabatic. It damps
+    the particle-scale scatter of internal energy, which at low Mach number is a large
+    pressure noise. Needs ``[physics.physical_viscosity]``."""
+
+    prandtl: float = Field(default=0.71, gt=0,
+                           description="the Prandtl number mu c_p / k (air: 0.71)",
+                           examples=[0.71])
+
+
 class WallContact(CaseModel):
     """``[physics.wall_contact]``: a Lennard-Jones contact force between fluid and wall
     particles, acting only closer than ``range`` wall spacings (beyond the paper; Monaghan
@@ -145,6 +157,7 @@ class PhysicsSettings(CaseModel):
     physical_viscosity: PhysicalViscosity | None = None
     repulsion: Repulsion | None = None
     density_diffusion: DensityDiffusion | None = None
+    heat_conduction: HeatConduction | None = None
     wall_contact: WallContact | None = None
     particle_shifting: ParticleShifting | None = None
 

@@ -17,7 +17,7 @@ ZONE_FIELDS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone")
 
 # With walls: the force the fluid exerts on all wall particles, "wall_force_<part>_<axis>".
-WALL_FORCE_PARTS = ("pressure", "viscous", "artificial")
+WALL_FORCE_PARTS = ("pressure", "repulsion", "viscous", "artificial")
 
 
 def wall_force_columns(dim: int) -> list[str]:

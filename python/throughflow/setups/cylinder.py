@@ -390,7 +390,7 @@ def _plot(result: Any, plot_dir: Any) -> list[Any]:
 # "id" labels the particles by their material coordinate (cylinder_plots.py, Fig. 10); the
 # force on each wall particle gives the surface traction (cylinder_measures.py).
 SNAPSHOT_FIELDS = ("x", "v", "p", "kind", "id", "wall_force_id", "wall_force_pressure",
-                   "wall_force_viscous", "wall_force_artificial")
+                   "wall_force_repulsion", "wall_force_viscous", "wall_force_artificial")
 
 SETUP = Setup(
     params=CylinderParams,

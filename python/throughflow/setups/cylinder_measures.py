@@ -55,24 +55,36 @@ ZONE_COUNTS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone", "face_fallbacks", "unsupported")
 
 
+# The wall force's parts (boundary/wall_force.rs). "repulsion" (the repulsive term and the
+# wall contact force) is absent from the rows of a checkpoint written before it had a part
+# of its own, whose pressure part holds it: it reads as zero there.
+FORCE_PARTS = ("pressure", "repulsion", "viscous", "artificial")
+
+
+def _impulse(row: dict[str, Any], part: str) -> list[float]:
+    return row["wall_impulse"].get(part, [0.0, 0.0])
+
+
 def force_history(result: RunResult) -> dict[str, np.ndarray]:
     """Interval-mean force coefficients between consecutive outputs: ``t`` (the interval
-    ends, in D/U), ``cd``, ``cl``, ``cd_pressure``, ``cd_viscous``, ``cd_artificial``."""
+    ends, in D/U), ``cd``, ``cl``, ``cd_pressure``, ``cd_repulsion``, ``cd_viscous``,
+    ``cd_artificial``."""
     case = result.case
     ref = reference_state(case)
     params: CylinderParams = case.setup
     scale = 0.5 * ref["rho"] * ref["u"] ** 2 * params.diameter
     rows = result.core_diagnostics
     t = np.array([row["t"] for row in result.diagnostics])
-    impulse = {part: np.array([row["wall_impulse"][part] for row in rows]).reshape(-1, 2)
-               for part in ("pressure", "viscous", "artificial")}
+    impulse = {part: np.array([_impulse(row, part) for row in rows]).reshape(-1, 2)
+               for part in FORCE_PARTS}
     dt = np.diff(t)
     ok = dt > 0
     out: dict[str, np.ndarray] = {"t": t[1:][ok] / time_unit(case)}
     mean = {part: np.diff(j, axis=0)[ok] / dt[ok, None] / scale for part, j in impulse.items()}
-    total = mean["pressure"] + mean["viscous"] + mean["artificial"]
+    total = sum(mean[part] for part in FORCE_PARTS)
     out.update(cd=total[:, 0], cl=total[:, 1], cd_pressure=mean["pressure"][:, 0],
-               cd_viscous=mean["viscous"][:, 0], cd_artificial=mean["artificial"][:, 0])
+               cd_repulsion=mean["repulsion"][:, 0], cd_viscous=mean["viscous"][:, 0],
+               cd_artificial=mean["artificial"][:, 0])
     return out
 
 
@@ -88,12 +100,13 @@ def window_mean(result: RunResult, start: float) -> dict[str, float]:
         return {}
     span = (t[-1] - t[k0]) * time_unit(case)
     rows = result.core_diagnostics
-    means = {part: (np.array(rows[-1]["wall_impulse"][part])
-                    - np.array(rows[k0]["wall_impulse"][part])) / span / scale
-             for part in ("pressure", "viscous", "artificial")}
-    total = means["pressure"] + means["viscous"] + means["artificial"]
+    means = {part: (np.array(_impulse(rows[-1], part))
+                    - np.array(_impulse(rows[k0], part))) / span / scale
+             for part in FORCE_PARTS}
+    total = sum(means[part] for part in FORCE_PARTS)
     return {"cd_mean": float(total[0]), "cl_mean": float(total[1]),
-            "cd_pressure": float(means["pressure"][0]), "cd_viscous": float(means["viscous"][0]),
+            "cd_pressure": float(means["pressure"][0]),
+            "cd_repulsion": float(means["repulsion"][0]), "cd_viscous": float(means["viscous"][0]),
             "cd_artificial": float(means["artificial"][0])}
 
 
@@ -217,7 +230,8 @@ def summarize(result: RunResult) -> dict[str, Any]:
     body = particles(case)
     history = force_history(result)
     figures: dict[str, Any] = {
-        "cd_mean": None, "cd_pressure": None, "cd_viscous": None, "cd_artificial": None,
+        "cd_mean": None, "cd_pressure": None, "cd_repulsion": None, "cd_viscous": None,
+        "cd_artificial": None,
         "cl_mean": None, "cl_rms": None, "recirculation_length": None,
         "separation_angle_deg": None, "cp_theta": [], "cp_rms_mean": None,
         "p_inf": None, "n_average_samples": 0,

@@ -4,8 +4,15 @@
 //! particle a next to wall particles b gets D u_a/Dt contributions
 //! -sum_b m_b Pi_ab grad W~_ab, so the body receives the reaction
 //! F = sum_a m_a sum_{b in walls} m_b Pi_ab grad W~_ab,
-//! split into the pressure part (the pressure factor, with the repulsive term and the
-//! wall contact force of physics/wall_contact.rs when they are on), the physical viscous part (eq. 7) and the artificial viscous part.
+//! split into the pressure part (p_a/rho_a^2 + p_b/rho_b^2), the repulsion part (the
+//! repulsive term of eqs. 8-9 and the wall contact force of physics/wall_contact.rs, when
+//! they are on), the physical viscous part (eq. 7) and the artificial viscous part.
+//!
+//! Why the repulsion apart: its strength scales with the absolute pressure (eq. 8: zeta
+//! times the pressure factor, about 71 dynamic pressures at M = 0.1). Over a closed body it
+//! nearly cancels, but per wall particle it adds +1.9 to +2.6 to the traction's cp on the
+//! Re = 40 cylinder, so a surface pressure read from a pressure part that held it would not
+//! be one.
 //!
 //! Gauge: a uniform pressure exerts no net force on a closed body, but the discrete sum
 //! over an irregular layout (rings blended into a lattice) does not cancel exactly; at low
@@ -35,8 +42,10 @@ use crate::vector::Vector;
 /// The force on all wall particles, by model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallForce<const D: usize> {
-    /// Pressure (with the repulsive term when it is on).
+    /// Pressure.
     pub pressure: Vector<D>,
+    /// The repulsive term (eqs. 8-9) and the wall contact force (zero when they are off).
+    pub repulsion: Vector<D>,
     /// Physical viscosity, eq. 7.
     pub viscous: Vector<D>,
     /// Artificial viscosity (zero when it is off).
@@ -47,6 +56,7 @@ impl<const D: usize> Default for WallForce<D> {
     fn default() -> Self {
         Self {
             pressure: [0.0; D],
+            repulsion: [0.0; D],
             viscous: [0.0; D],
             artificial: [0.0; D],
         }
@@ -55,13 +65,16 @@ impl<const D: usize> Default for WallForce<D> {
 
 impl<const D: usize> WallForce<D> {
     pub fn total(&self) -> Vector<D> {
-        std::array::from_fn(|k| self.pressure[k] + self.viscous[k] + self.artificial[k])
+        std::array::from_fn(|k| {
+            self.pressure[k] + self.repulsion[k] + self.viscous[k] + self.artificial[k]
+        })
     }
 
     /// self += scale * other.
     pub fn add_scaled(&mut self, other: &Self, scale: f64) {
         for k in 0..D {
             self.pressure[k] += scale * other.pressure[k];
+            self.repulsion[k] += scale * other.repulsion[k];
             self.viscous[k] += scale * other.viscous[k];
             self.artificial[k] += scale * other.artificial[k];
         }
@@ -124,12 +137,13 @@ fn pair_force<const D: usize>(
     let pair = pair_terms(inputs, a, b, &geometry, correction);
     let mass = p.m[a] * p.m[b];
     let gauged =
-        pair.pressure - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
+        pair.plain_pressure - gauge * (1.0 / (p.rho[a] * p.rho[a]) + 1.0 / (p.rho[b] * p.rho[b]));
+    let repulsion = pair.pressure - pair.plain_pressure;
     let mut force = WallForce::default();
     for k in 0..D {
         let g = mass * pair.grad[k];
-        // The contact force's reaction counts as pressure (a contact pressure).
-        force.pressure[k] = gauged * g - p.m[a] * pair.wall_contact * pair.dx[k];
+        force.pressure[k] = gauged * g;
+        force.repulsion[k] = repulsion * g - p.m[a] * pair.wall_contact * pair.dx[k];
         force.viscous[k] = pair.viscous * g;
         force.artificial[k] = pair.artificial * g;
     }

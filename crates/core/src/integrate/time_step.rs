@@ -1,5 +1,6 @@
 //! Adaptive time step from three criteria over the evolving particles:
-//! CFL dt <= C_cfl h / (c + |u|), viscous dt <= C_visc h^2 / nu, force dt <= C_f sqrt(h / |a|).
+//! CFL dt <= C_cfl h / (c + |u|), viscous dt <= C_visc h^2 / nu (or h^2 / chi, the heat
+//! conduction's diffusivity, when that is larger), force dt <= C_f sqrt(h / |a|).
 //!
 //! The viscous bound is set by the integrator, not by the corrected gradient: the next step
 //! reuses the rates of the predicted state, so for a rate y' = lambda y the step is stable
@@ -89,8 +90,14 @@ pub fn stable_time_step<const D: usize>(
                     },
                 );
             }
-            if let Some(visc) = settings.physical_viscosity {
-                let nu = visc.mu / particles.rho[i];
+            // Heat conduction is a diffusion like the viscosity's, with the diffusivity
+            // K / rho in place of nu (2 nu for air); the larger of the two sets the bound.
+            let diffusion = settings
+                .physical_viscosity
+                .map_or(0.0, |v| v.mu)
+                .max(settings.heat_conduction.map_or(0.0, |c| c.conductivity));
+            if diffusion > 0.0 {
+                let nu = diffusion / particles.rho[i];
                 best = smaller(
                     best,
                     TimeStepLimit {

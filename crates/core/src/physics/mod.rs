@@ -8,6 +8,7 @@ pub mod artificial_viscosity;
 pub mod continuity;
 pub mod density_diffusion;
 pub mod duct;
+pub mod heat_conduction;
 pub mod pair_batch;
 pub mod pair_geometry;
 pub mod particle_factors;

@@ -32,6 +32,9 @@ pub struct TermColumns<const D: usize> {
     artificial: Vec<f64>,
     viscous: Vec<f64>,
     density_diffusion: Vec<f64>,
+    /// The heat conduction's share of D e_a/Dt (0 for wall pairs), and e_b it reads.
+    conduction: Vec<f64>,
+    energy_b: Vec<f64>,
     /// The pair's share of D rho_a/Dt, of m_b (total) grad and of D e_a/Dt.
     drho: Vec<f64>,
     momentum: [Vec<f64>; D],
@@ -53,6 +56,8 @@ impl<const D: usize> Default for TermColumns<D> {
             artificial: Vec::new(),
             viscous: Vec::new(),
             density_diffusion: Vec::new(),
+            conduction: Vec::new(),
+            energy_b: Vec::new(),
             drho: Vec::new(),
             momentum: std::array::from_fn(|_| Vec::new()),
             energy: Vec::new(),
@@ -75,6 +80,8 @@ impl<const D: usize> TermColumns<D> {
             &mut self.artificial,
             &mut self.viscous,
             &mut self.density_diffusion,
+            &mut self.conduction,
+            &mut self.energy_b,
             &mut self.drho,
             &mut self.energy,
             &mut self.contact,
@@ -101,6 +108,7 @@ impl<const D: usize> TermColumns<D> {
             None => self.kinematics(fa, batch, |_, raw| *raw),
         }
         self.models(inputs, fa, batch);
+        self.conduction(inputs, a, fa, batch);
         self.shares(fa, batch);
         self.add_up(inputs, fa, batch, rate);
     }
@@ -229,6 +237,48 @@ impl<const D: usize> TermColumns<D> {
         }
     }
 
+    /// The heat conduction column, when it is on: e_b is gathered from the particles
+    /// (not from the neighbour's 128-byte record, which it would push past two cache lines).
+    fn conduction(
+        &mut self,
+        inputs: &RateInputs<'_, D>,
+        a: usize,
+        fa: &ParticleFactor<D>,
+        batch: &PairBatch<D>,
+    ) {
+        let Some(conduction) = inputs.settings.heat_conduction else {
+            return;
+        };
+        let n = batch.len();
+        let e = &inputs.particles.e;
+        let energy_b = &mut self.energy_b[..n];
+        for (k, &b) in inputs.neighbors.neighbors(a).iter().enumerate() {
+            energy_b[k] = e[b as usize];
+        }
+        let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
+        let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
+        let (m_b, inverse_density_b, is_wall_b) = (
+            &batch.m_b[..n],
+            &batch.inverse_density_b[..n],
+            &batch.is_wall_b[..n],
+        );
+        let inverse_softened = &self.inverse_softened[..n];
+        let column = &mut self.conduction[..n];
+        let e_a = e[a];
+        for k in 0..n {
+            let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
+            let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
+            let rate = conduction.rate(
+                e_a - energy_b[k],
+                m_b[k],
+                fa.inverse_density * inverse_density_b[k],
+                dot(&d, &raw),
+                inverse_softened[k],
+            );
+            column[k] = if is_wall_b[k] { 0.0 } else { rate };
+        }
+    }
+
     /// Each pair's share of D rho_a/Dt, D u_a/Dt (before the wall contact) and D e_a/Dt.
     fn shares(&mut self, fa: &ParticleFactor<D>, batch: &PairBatch<D>) {
         let n = batch.len();
@@ -298,10 +348,23 @@ impl<const D: usize> TermColumns<D> {
         }
         let (energy, is_wall) = (&self.energy[..n], &batch.is_wall_b[..n]);
         let mut de = rate.de;
-        for k in 0..n {
-            de += energy[k];
-            if is_wall[k] && mirrored {
-                de += wall_work[k];
+        // (the conduction in the same loop, pair by pair, keeps the scalar loop's order of
+        // additions; a loop of its own when it is off keeps the common case lean)
+        if inputs.settings.heat_conduction.is_some() {
+            let conduction = &self.conduction[..n];
+            for k in 0..n {
+                de += energy[k];
+                if is_wall[k] && mirrored {
+                    de += wall_work[k];
+                }
+                de += conduction[k];
+            }
+        } else {
+            for k in 0..n {
+                de += energy[k];
+                if is_wall[k] && mirrored {
+                    de += wall_work[k];
+                }
             }
         }
         rate.de = de;

@@ -213,6 +213,8 @@ pub(crate) struct PairTerms<const D: usize> {
     pub du_dot_grad: f64,
     /// p_a/rho_a^2 + p_b/rho_b^2, times (1 + the repulsive strength) when that term is on.
     pub pressure: f64,
+    /// p_a/rho_a^2 + p_b/rho_b^2 alone (the wall force tells the repulsion apart by it).
+    pub plain_pressure: f64,
     pub artificial: f64,
     pub viscous: f64,
     /// With b a wall particle: (artificial + viscous) times the difference between the
@@ -220,6 +222,8 @@ pub(crate) struct PairTerms<const D: usize> {
     pub wall_viscous_correction: Option<f64>,
     /// The density-diffusion contribution to D rho_a/Dt (0 when off).
     pub density_diffusion: f64,
+    /// The heat conduction's contribution to D e_a/Dt (0 when off and for wall pairs).
+    pub heat_conduction: f64,
     /// With b a wall particle and the contact force on: D u_a/Dt gets this times dx.
     pub wall_contact: f64,
     /// x_a - x_b (minimum image).
@@ -279,7 +283,8 @@ pub(crate) fn pair_terms<const D: usize>(
     let du_viscous = mirrored.unwrap_or(du);
     let du_dot_dx = dot(&du_viscous, &dx);
     let inverse_softened = 1.0 / (r2 + ETA_SQUARED_OVER_H_SQUARED * h * h);
-    let mut pressure = pressure_factor(fa.pressure_half, fb.pressure_half);
+    let plain_pressure = pressure_factor(fa.pressure_half, fb.pressure_half);
+    let mut pressure = plain_pressure;
     if let Some(rep) = settings.repulsion {
         let spacing = 0.5 * (fa.spacing + fb.spacing);
         pressure *= 1.0 + rep.relative_strength_from::<D>(w, inverse_h, spacing);
@@ -315,6 +320,16 @@ pub(crate) fn pair_terms<const D: usize>(
         ),
         _ => 0.0,
     };
+    let heat_conduction = match settings.heat_conduction {
+        Some(conduction) if !fb.is_wall => conduction.rate(
+            inputs.particles.e[a] - inputs.particles.e[b],
+            fb.m,
+            fa.inverse_density * fb.inverse_density,
+            dot(&dx, &raw_grad),
+            inverse_softened,
+        ),
+        _ => 0.0,
+    };
     let wall_viscous_correction =
         mirrored.map(|du| (artificial + viscous) * (dot(&du, &grad) - du_dot_grad));
     let wall_contact = match settings.wall_contact {
@@ -325,10 +340,12 @@ pub(crate) fn pair_terms<const D: usize>(
         grad,
         du_dot_grad,
         pressure,
+        plain_pressure,
         artificial,
         viscous,
         wall_viscous_correction,
         density_diffusion,
+        heat_conduction,
         wall_contact,
         dx,
     }
@@ -346,8 +363,8 @@ mod tests {
     use crate::eos::IdealGas;
     use crate::particles::{ParticleInit, ParticleKind};
     use crate::settings::{
-        ArtificialViscosity, DensityDiffusion, KernelCorrection, PhysicalViscosity, Repulsion,
-        SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
+        ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, PhysicalViscosity,
+        Repulsion, SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
     };
 
     /// Every model on, the repulsion with `exponent`.
@@ -373,6 +390,7 @@ mod tests {
                 exponent,
             }),
             density_diffusion: Some(DensityDiffusion { delta: 0.1 }),
+            heat_conduction: Some(HeatConduction { conductivity: 0.02 }),
             wall_contact: Some(WallContact {
                 strength: 4.0,
                 range: 0.9,
@@ -472,6 +490,9 @@ mod tests {
             if let Some(correction) = pair.wall_viscous_correction {
                 rate.de += 0.5 * mb * correction;
             }
+            if inputs.settings.heat_conduction.is_some() {
+                rate.de += pair.heat_conduction;
+            }
         }
         rate
     }
@@ -543,6 +564,7 @@ mod tests {
         settings.artificial_viscosity = None;
         settings.repulsion = None;
         settings.density_diffusion = None;
+        settings.heat_conduction = None;
         settings.wall_contact = None;
         check_bitwise(&settings);
     }
