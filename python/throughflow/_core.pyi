@@ -58,6 +58,9 @@ class ParticleShiftingSettings(TypedDict):
     near_walls: bool  # false: fluid particles with a wall neighbour are not shifted
     # true: a shifted particle's v, rho and e follow it, f += dx . grad f
     taylor_correction: bool
+    # "largest" (the largest fluid speed scales every shift; the default when absent) or
+    # "own" (each particle's own speed, Skillen et al. 2013)
+    speed: str
 
 class DuctAreaSettings(TypedDict):
     # A(x) and dA/dx at increasing x (cubic Hermite in between, constant beyond the ends).

@@ -63,6 +63,18 @@ pub struct ParticleShifting {
     /// Whether a shifted particle's velocity, density and energy follow it by a
     /// first-order Taylor step.
     pub taylor_correction: bool,
+    /// Which speed U scales the shift.
+    pub speed: ShiftSpeed,
+}
+
+/// The speed U in the shift -A h U dt grad C.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShiftSpeed {
+    /// The largest fluid speed of the step: every particle is shifted alike.
+    Largest,
+    /// The particle's own speed |u_a| (Skillen et al. 2013): slow particles (a wall's
+    /// boundary layer, a recirculation) are shifted less.
+    Own,
 }
 
 /// Fluid-wall contact force (Monaghan 1994), physics/wall_contact.rs.

@@ -7,9 +7,30 @@ use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
     ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, ParticleShifting,
-    PhysicalViscosity, PhysicsSettings, Repulsion, SmoothingLength, StepScheme, TimeStepControl,
-    ViscositySwitch, WallContact,
+    PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength, StepScheme,
+    TimeStepControl, ViscositySwitch, WallContact,
 };
+
+/// The named option of a string key `dotted` (its last part in `d`): the first of
+/// `options` when the key is absent, an error naming the choices when it is none of them.
+fn choice<T: Copy>(d: &Bound<'_, PyDict>, dotted: &str, options: &[(&str, T)]) -> PyResult<T> {
+    let key = dotted.rsplit('.').next().unwrap_or(dotted);
+    let Some(value) = d.get_item(key)? else {
+        return Ok(options[0].1);
+    };
+    let name = value.extract::<String>()?;
+    options
+        .iter()
+        .find(|(option, _)| *option == name)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let names: Vec<String> = options.iter().map(|(o, _)| format!("'{o}'")).collect();
+            PyValueError::new_err(format!(
+                "{dotted} '{name}' is not one of {}",
+                names.join(", ")
+            ))
+        })
+}
 
 fn required<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
     match d.get_item(key)? {
@@ -113,24 +134,25 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
                 max_fraction: required(&t, "max_fraction")?,
                 near_walls: required(&t, "near_walls")?,
                 taylor_correction: required(&t, "taylor_correction")?,
+                speed: choice(
+                    &t,
+                    "particle_shifting.speed",
+                    &[("largest", ShiftSpeed::Largest), ("own", ShiftSpeed::Own)],
+                )?,
             })
         })
         .transpose()?;
     let ts = optional_table(d, "time_step")?
         .ok_or_else(|| PyValueError::new_err("settings key 'time_step' is missing"))?;
     // Absent: two evaluations per step (the robust default).
-    let scheme = match ts.get_item("scheme")? {
-        None => StepScheme::TwoEvaluations,
-        Some(v) => match v.extract::<String>()?.as_str() {
-            "two_evaluations" => StepScheme::TwoEvaluations,
-            "one_evaluation" => StepScheme::OneEvaluation,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "time_step.scheme '{other}' is not one of 'two_evaluations', 'one_evaluation'"
-                )))
-            }
-        },
-    };
+    let scheme = choice(
+        &ts,
+        "time_step.scheme",
+        &[
+            ("two_evaluations", StepScheme::TwoEvaluations),
+            ("one_evaluation", StepScheme::OneEvaluation),
+        ],
+    )?;
     let time_step = TimeStepControl {
         scheme,
         cfl: required(&ts, "cfl")?,

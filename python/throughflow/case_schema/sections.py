@@ -141,6 +141,12 @@ class ParticleShifting(CaseModel):
                     "position, f += delta x . grad f (Lind et al. 2012); false: it keeps "
                     "them, which conserves momentum and energy exactly",
         examples=[False])
+    speed: Literal["largest", "own"] = Field(
+        default="largest",
+        description='U in the shift: "largest", the largest fluid speed of the step (every '
+                    'particle alike), or "own", the particle\'s own speed (Skillen et al. '
+                    "2013), which shifts slow particles (boundary layers, recirculation) less",
+        examples=["largest"])
 
 
 class PhysicsSettings(CaseModel):

@@ -3,7 +3,8 @@
 //! and separated flow without the momentum exchange of a pair force.
 //!
 //! delta x_a = -A h_a U dt sum_b V_b grad W_ab (Skillen et al. 2013; the delta+ SPH of Sun
-//! et al. 2017 is the same with A = 4), with U the largest fluid speed of the step, capped
+//! et al. 2017 is the same with A = 4), with U the largest fluid speed of the step (or, with
+//! `speed` = own, the particle's own speed |u_a|, Skillen et al.'s choice), capped
 //! at `max_fraction` of the particle's spacing V_a^(1/D). The sum is the SPH estimate of
 //! grad C, C = sum_b V_b W_ab, over every neighbour (walls and zone particles included, so
 //! a full support gives no drift toward a boundary); on a regular lattice it vanishes.
@@ -39,7 +40,7 @@ use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::physics::repulsion::local_spacing;
-use crate::settings::ParticleShifting;
+use crate::settings::{ParticleShifting, ShiftSpeed};
 use crate::vector::{invert, mat_vec, norm, Vector};
 
 /// One particle's shift: the move, and (with the Taylor correction) the change of its
@@ -179,7 +180,11 @@ impl ParticleShifting {
                         fields.add(particles, a, b, &dx, &grad, volume[b]);
                     }
                 }
-                let scale = self.coefficient * particles.h[a] * speed * dt;
+                let u = match self.speed {
+                    ShiftSpeed::Largest => speed,
+                    ShiftSpeed::Own => norm(&particles.v[a]),
+                };
+                let scale = self.coefficient * particles.h[a] * u * dt;
                 let mut shift = grad_c.map(|g| -scale * g);
                 let cap = self.max_fraction * local_spacing::<D>(volume[a]);
                 let length = norm(&shift);
@@ -268,6 +273,7 @@ mod tests {
             max_fraction: 0.2,
             near_walls: true,
             taylor_correction: false,
+            speed: ShiftSpeed::Largest,
         };
         let mut factors = ParticleFactors::default();
         factors.update(p);
@@ -320,6 +326,44 @@ mod tests {
     }
 
     #[test]
+    fn with_its_own_speed_a_particle_shifts_in_proportion_to_it() {
+        // All at speed 1 but a quarter at 0.25 and one at rest: with the largest speed every
+        // particle moves as if at 1; with its own speed, by its speed (nothing at rest).
+        let (mut p, sbox) = lattice(20, 0.25);
+        for a in 0..p.len() {
+            if a % 4 == 0 {
+                p.v[a] = [0.25, 0.0];
+            }
+        }
+        p.v[5] = [0.0, 0.0];
+        let list = neighbor_list(&p, &sbox);
+        let mut factors = ParticleFactors::default();
+        factors.update(&p);
+        let with = |speed| {
+            let shifting = ParticleShifting {
+                coefficient: 2.0,
+                max_fraction: 0.2,
+                near_walls: true,
+                taylor_correction: false,
+                speed,
+            };
+            shifting.shifts(&p, &factors, &list, &sbox, 0.001)
+        };
+        let (largest, own) = (with(ShiftSpeed::Largest), with(ShiftSpeed::Own));
+        for a in 0..p.len() {
+            let u = norm(&p.v[a]);
+            for k in 0..2 {
+                assert!(
+                    (own[a].dx[k] - u * largest[a].dx[k]).abs() < 1e-15,
+                    "particle {a}"
+                );
+            }
+        }
+        assert_eq!(own[5].dx, [0.0, 0.0]);
+        assert!(norm(&largest[5].dx) > 0.0);
+    }
+
+    #[test]
     fn shifts_never_exceed_the_cap() {
         let (p, sbox) = lattice(20, 0.45);
         let list = neighbor_list(&p, &sbox);
@@ -328,6 +372,7 @@ mod tests {
             max_fraction: 0.05,
             near_walls: true,
             taylor_correction: false,
+            speed: ShiftSpeed::Largest,
         };
         // a huge step: every shift is capped
         let mut factors = ParticleFactors::default();
@@ -366,6 +411,7 @@ mod tests {
             max_fraction: 0.2,
             near_walls: true,
             taylor_correction: true,
+            speed: ShiftSpeed::Largest,
         };
         let mut factors = ParticleFactors::default();
         factors.update(&p);
