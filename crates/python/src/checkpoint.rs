@@ -74,10 +74,13 @@ fn force_rows<const D: usize>(f: &WallForce<D>) -> [[f64; D]; 4] {
 /// Four rows; a checkpoint written before the repulsion had its own part has three, and
 /// its repulsion is inside the pressure row.
 fn force_from_rows<const D: usize>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<WallForce<D>> {
-    let r = match rows::<D>(d, key, Some(4)) {
-        Ok(r) => r,
-        Err(_) => rows::<D>(d, key, Some(3))?,
-    };
+    let r = rows::<D>(d, key, None)?;
+    if r.len() != 4 && r.len() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "checkpoint: '{key}' has {} rows, expected 4 (3 before the repulsion part)",
+            r.len()
+        )));
+    }
     Ok(WallForce {
         pressure: r[0],
         viscous: r[1],

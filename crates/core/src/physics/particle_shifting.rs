@@ -257,6 +257,17 @@ mod tests {
         (p, sbox)
     }
 
+    /// A = 2 next to walls too, with the given cap, correction and speed.
+    fn shifting(max_fraction: f64, taylor_correction: bool, speed: ShiftSpeed) -> ParticleShifting {
+        ParticleShifting {
+            coefficient: 2.0,
+            max_fraction,
+            near_walls: true,
+            taylor_correction,
+            speed,
+        }
+    }
+
     fn neighbor_list(p: &Particles<2>, sbox: &SearchBox<2>) -> NeighborList {
         let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
         let mut list = NeighborList::default();
@@ -268,16 +279,10 @@ mod tests {
 
     fn shifts_of(p: &Particles<2>, sbox: &SearchBox<2>) -> Vec<Shift<2>> {
         let list = neighbor_list(p, sbox);
-        let shifting = ParticleShifting {
-            coefficient: 2.0,
-            max_fraction: 0.2,
-            near_walls: true,
-            taylor_correction: false,
-            speed: ShiftSpeed::Largest,
-        };
+        let shifter = shifting(0.2, false, ShiftSpeed::Largest);
         let mut factors = ParticleFactors::default();
         factors.update(p);
-        shifting.shifts(p, &factors, &list, sbox, 0.001)
+        shifter.shifts(p, &factors, &list, sbox, 0.001)
     }
 
     #[test]
@@ -340,14 +345,8 @@ mod tests {
         let mut factors = ParticleFactors::default();
         factors.update(&p);
         let with = |speed| {
-            let shifting = ParticleShifting {
-                coefficient: 2.0,
-                max_fraction: 0.2,
-                near_walls: true,
-                taylor_correction: false,
-                speed,
-            };
-            shifting.shifts(&p, &factors, &list, &sbox, 0.001)
+            let shifter = shifting(0.2, false, speed);
+            shifter.shifts(&p, &factors, &list, &sbox, 0.001)
         };
         let (largest, own) = (with(ShiftSpeed::Largest), with(ShiftSpeed::Own));
         for a in 0..p.len() {
@@ -367,17 +366,11 @@ mod tests {
     fn shifts_never_exceed_the_cap() {
         let (p, sbox) = lattice(20, 0.45);
         let list = neighbor_list(&p, &sbox);
-        let shifting = ParticleShifting {
-            coefficient: 2.0,
-            max_fraction: 0.05,
-            near_walls: true,
-            taylor_correction: false,
-            speed: ShiftSpeed::Largest,
-        };
+        let shifter = shifting(0.05, false, ShiftSpeed::Largest);
         // a huge step: every shift is capped
         let mut factors = ParticleFactors::default();
         factors.update(&p);
-        let worst = shifting
+        let worst = shifter
             .shifts(&p, &factors, &list, &sbox, 10.0)
             .iter()
             .map(|s| norm(&s.dx))
@@ -406,16 +399,10 @@ mod tests {
             (p.v[a], p.rho[a], p.e[a]) = (v, rho, e);
         }
         let list = neighbor_list(&p, &sbox);
-        let shifting = ParticleShifting {
-            coefficient: 2.0,
-            max_fraction: 0.2,
-            near_walls: true,
-            taylor_correction: true,
-            speed: ShiftSpeed::Largest,
-        };
+        let shifter = shifting(0.2, true, ShiftSpeed::Largest);
         let mut factors = ParticleFactors::default();
         factors.update(&p);
-        let shifts = shifting.shifts(&p, &factors, &list, &sbox, 0.01);
+        let shifts = shifter.shifts(&p, &factors, &list, &sbox, 0.01);
         apply_shifts(&mut p, &shifts);
         let mut worst: f64 = 0.0;
         let mut moved: f64 = 0.0;

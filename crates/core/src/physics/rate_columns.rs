@@ -27,6 +27,9 @@ pub struct TermColumns<const D: usize> {
     du_dot_dx: Vec<f64>,
     /// 1 / (r^2 + eta^2).
     inverse_softened: Vec<f64>,
+    /// (x_a - x_b) . grad W_ab with the plain gradient: the density diffusion's and the
+    /// heat conduction's (filled only when one of them is on).
+    dx_dot_plain_grad: Vec<f64>,
     /// p_a/rho_a^2 + p_b/rho_b^2, times (1 + the repulsive strength) when that is on.
     pressure: Vec<f64>,
     artificial: Vec<f64>,
@@ -52,6 +55,7 @@ impl<const D: usize> Default for TermColumns<D> {
             du_dot_grad: Vec::new(),
             du_dot_dx: Vec::new(),
             inverse_softened: Vec::new(),
+            dx_dot_plain_grad: Vec::new(),
             pressure: Vec::new(),
             artificial: Vec::new(),
             viscous: Vec::new(),
@@ -76,6 +80,7 @@ impl<const D: usize> TermColumns<D> {
             &mut self.du_dot_grad,
             &mut self.du_dot_dx,
             &mut self.inverse_softened,
+            &mut self.dx_dot_plain_grad,
             &mut self.pressure,
             &mut self.artificial,
             &mut self.viscous,
@@ -214,21 +219,28 @@ impl<const D: usize> TermColumns<D> {
             }
             None => viscous.fill(0.0),
         }
+        if settings.density_diffusion.is_some() || settings.heat_conduction.is_some() {
+            let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
+            let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
+            let dx_dot_plain_grad = &mut self.dx_dot_plain_grad[..n];
+            for k in 0..n {
+                let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
+                let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
+                dx_dot_plain_grad[k] = dot(&d, &raw);
+            }
+        }
         let density_diffusion = &mut self.density_diffusion[..n];
         match settings.density_diffusion {
             Some(diffusion) => {
-                let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
-                let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
                 let volume_b = &batch.volume_b[..n];
+                let dx_dot_plain_grad = &self.dx_dot_plain_grad[..n];
                 for k in 0..n {
-                    let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
-                    let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
                     density_diffusion[k] = diffusion.rate(
                         h[k],
                         0.5 * (fa.c + c_b[k]),
                         fa.rho - rho_b[k],
                         volume_b[k],
-                        dot(&d, &raw),
+                        dx_dot_plain_grad[k],
                         inverse_softened[k],
                     );
                 }
@@ -255,8 +267,7 @@ impl<const D: usize> TermColumns<D> {
         for (k, &b) in inputs.neighbors.neighbors(a).iter().enumerate() {
             energy_b[k] = e[b as usize];
         }
-        let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
-        let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
+        let dx_dot_plain_grad = &self.dx_dot_plain_grad[..n];
         let (m_b, inverse_density_b, is_wall_b) = (
             &batch.m_b[..n],
             &batch.inverse_density_b[..n],
@@ -266,13 +277,11 @@ impl<const D: usize> TermColumns<D> {
         let column = &mut self.conduction[..n];
         let e_a = e[a];
         for k in 0..n {
-            let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
-            let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
             let rate = conduction.rate(
                 e_a - energy_b[k],
                 m_b[k],
                 fa.inverse_density * inverse_density_b[k],
-                dot(&d, &raw),
+                dx_dot_plain_grad[k],
                 inverse_softened[k],
             );
             column[k] = if is_wall_b[k] { 0.0 } else { rate };
@@ -348,24 +357,19 @@ impl<const D: usize> TermColumns<D> {
         }
         let (energy, is_wall) = (&self.energy[..n], &batch.is_wall_b[..n]);
         let mut de = rate.de;
-        // (the conduction in the same loop, pair by pair, keeps the scalar loop's order of
-        // additions; a loop of its own when it is off keeps the common case lean)
+        for k in 0..n {
+            de += energy[k];
+            if is_wall[k] && mirrored {
+                de += wall_work[k];
+            }
+        }
         if inputs.settings.heat_conduction.is_some() {
-            let conduction = &self.conduction[..n];
-            for k in 0..n {
-                de += energy[k];
-                if is_wall[k] && mirrored {
-                    de += wall_work[k];
-                }
-                de += conduction[k];
+            // its own sum, added last (the scalar loop in physics/rates.rs does the same)
+            let mut conducted = 0.0;
+            for share in &self.conduction[..n] {
+                conducted += share;
             }
-        } else {
-            for k in 0..n {
-                de += energy[k];
-                if is_wall[k] && mirrored {
-                    de += wall_work[k];
-                }
-            }
+            de += conducted;
         }
         rate.de = de;
     }

@@ -475,6 +475,7 @@ mod tests {
                 rate.dv[k] -= p.m[a] * factor * g[k];
             }
         }
+        let mut conducted = 0.0;
         for &b in inputs.neighbors.neighbors(a) {
             let b = b as usize;
             let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
@@ -490,9 +491,10 @@ mod tests {
             if let Some(correction) = pair.wall_viscous_correction {
                 rate.de += 0.5 * mb * correction;
             }
-            if inputs.settings.heat_conduction.is_some() {
-                rate.de += pair.heat_conduction;
-            }
+            conducted += pair.heat_conduction;
+        }
+        if inputs.settings.heat_conduction.is_some() {
+            rate.de += conducted;
         }
         rate
     }
