@@ -15,6 +15,8 @@ particle counts, but every cost (neighbours, zones, walls) is in it.
         --graded-set setup.coarse_from=1.8                  # a narrower fine band
     python benchmarks/graded_cost.py --cases cylinder_re100_graded cylinder_re100_graded \
         --graded-set time_step.scheme=one_evaluation        # A/B of an override, one case
+    python benchmarks/graded_cost.py --cases cylinder_re100_graded_w16 cylinder_re100_uniform \
+        --graded-set time_step.scheme=one_evaluation --uniform-set setup.width=16  # 16 D
 """
 
 from __future__ import annotations
@@ -70,13 +72,17 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--graded-set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE", help="an override of the graded case's keys")
+    parser.add_argument("--uniform-set", dest="uniform_overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="an override of the uniform case's keys (e.g. setup.width=16 "
+                             "for the twin of cylinder_re100_graded_w16)")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
     # Keyed by role, not name: the same case file may be given twice (A/B of an override).
     best: list[dict | None] = [None, None]
     for _ in range(args.repeat):
         for role, name in enumerate(args.cases):
-            overrides = args.overrides if role == 0 else []
+            overrides = args.overrides if role == 0 else args.uniform_overrides
             r = run_worker(name, args.steps, args.threads, overrides)
             label = f"{name} {' '.join(overrides)}".strip()
             print(f"  {label}: {r['n']} particles, {r['particle_steps_per_second']:.3e} "

@@ -13,7 +13,8 @@ const CELL_MARGIN: f64 = 1e-6;
 const MAX_CELLS: usize = 1 << 30;
 
 /// Radii at least this far apart count as mixed: the cells are then sized by the smallest
-/// radius, so that the small-radius points scan blocks of small cells. Below it the cells
+/// radii (the largest of those within a few percent of the smallest, `InputStats::small_radius`),
+/// so that the small-radius points scan blocks of small cells. Below it the cells
 /// are sized by the largest radius and every point scans the 3^D block around its cell
 /// (small cells would make nearly equal radii scan 5^D blocks).
 const MIXED_RADII_RATIO: f64 = 2.0;
@@ -89,7 +90,7 @@ impl<const D: usize> Grid<D> {
         let sized_by = if stats.max_radius < MIXED_RADII_RATIO * stats.min_radius {
             stats.max_radius
         } else {
-            stats.min_radius.max(stats.max_radius / MAX_BLOCK_REACH)
+            stats.small_radius.max(stats.max_radius / MAX_BLOCK_REACH)
         };
         let min_cell = sized_by * (1.0 + CELL_MARGIN);
         let mut scale = 1.0;
@@ -354,6 +355,27 @@ mod tests {
             max,
             max_radius: r,
             min_radius: r,
+            small_radius: r,
+        }
+    }
+
+    #[test]
+    fn mixed_radii_size_the_cells_by_the_small_class_not_the_very_smallest() {
+        // Radii 1 (rings), 1.02 (a fine lattice's own h) and 3 (coarse rows): cells narrower
+        // than 1.02 would make the 1.02 points scan 5 x 5 cells instead of 3 x 3.
+        let sbox = SearchBox::<2>::open();
+        let mixed = InputStats {
+            min: [0.0; 2],
+            max: [100.0; 2],
+            max_radius: 3.0,
+            min_radius: 1.0,
+            small_radius: 1.02,
+        };
+        let g = Grid::build(&sbox, &mixed, 100_000);
+        for axis in 0..2 {
+            let width = 1.0 / g.inv_cell[axis];
+            assert!((1.02..1.03).contains(&width), "cell width {width}");
+            assert_eq!(g.block_reach(0.5 * (1.02 + 1.02))[axis], 1);
         }
     }
 

@@ -11,7 +11,17 @@ pub(crate) struct InputStats<const D: usize> {
     pub max_radius: f64,
     /// Equal to `max_radius` exactly when all radii are equal (lets the search hoist the reach).
     pub min_radius: f64,
+    /// The largest radius within `SMALL_RADIUS_SPREAD` of `min_radius`: what the grid sizes
+    /// its cells by when the radii are mixed (see `Grid::build`).
+    pub small_radius: f64,
 }
+
+/// Radii this close to the smallest count as one class when the grid sizes its cells. A
+/// graded layout's fine lattice rows take h from their own cell, which differs from the
+/// rings' and walls' h by the round-off of fitting a whole number of spacings (0.1-2%):
+/// cells sized by the very smallest radius would make each of those points scan the 5^D
+/// block (minus its corners) instead of the 3^D one, 2.3x the candidates in 2D.
+const SMALL_RADIUS_SPREAD: f64 = 0.05;
 
 /// Check box, lengths, every point and radius, and the minimum-image limit.
 /// Errors are reported in that order, and for the lowest offending point index.
@@ -40,6 +50,7 @@ pub(crate) fn validate_inputs<const D: usize>(
         max: [f64::NEG_INFINITY; D],
         max_radius: 0.0,
         min_radius: f64::INFINITY,
+        small_radius: 0.0,
     };
     for (index, (x, &radius)) in points.iter().zip(radii).enumerate() {
         for axis in 0..D {
@@ -70,6 +81,11 @@ pub(crate) fn validate_inputs<const D: usize>(
     if points.is_empty() {
         return Ok(stats);
     }
+    let small_class = stats.min_radius * (1.0 + SMALL_RADIUS_SPREAD);
+    stats.small_radius = radii
+        .iter()
+        .filter(|&&radius| radius <= small_class)
+        .fold(stats.min_radius, |largest, &radius| largest.max(radius));
     for axis in 0..D {
         if sbox.periodic[axis] {
             let half_length = 0.5 * sbox.length(axis);
