@@ -81,11 +81,17 @@ pub(crate) fn validate_inputs<const D: usize>(
     if points.is_empty() {
         return Ok(stats);
     }
-    let small_class = stats.min_radius * (1.0 + SMALL_RADIUS_SPREAD);
-    stats.small_radius = radii
-        .iter()
-        .filter(|&&radius| radius <= small_class)
-        .fold(stats.min_radius, |largest, &radius| largest.max(radius));
+    // One more pass over the radii, only when they differ (the equal radii of a uniform
+    // lattice skip it).
+    stats.small_radius = if stats.min_radius < stats.max_radius {
+        let small_class = stats.min_radius * (1.0 + SMALL_RADIUS_SPREAD);
+        radii
+            .iter()
+            .filter(|&&radius| radius <= small_class)
+            .fold(stats.min_radius, |largest, &radius| largest.max(radius))
+    } else {
+        stats.min_radius
+    };
     for axis in 0..D {
         if sbox.periodic[axis] {
             let half_length = 0.5 * sbox.length(axis);
