@@ -196,6 +196,16 @@ def test_shear_wave_requires_physical_viscosity() -> None:
     assert error.keys == ["physics.physical_viscosity"]
 
 
+def test_viscous_form_is_the_paper_s_unless_morris_is_asked_for() -> None:
+    data = tomllib.loads((ROOT / "cases" / "shear_wave.toml").read_text())
+    assert case_from_dict(data, ()).physics.physical_viscosity.form == "paper"
+    morris = case_from_dict(data, ("physics.physical_viscosity.form=morris",))
+    assert morris.physics.physical_viscosity.form == "morris"
+    error = rejected(data, ("physics.physical_viscosity.form=monaghan",))
+    assert error.keys == ["physics.physical_viscosity.form"]
+    assert "'paper'" in str(error) and "'morris'" in str(error)
+
+
 def test_acoustic_wave_output_interval_must_resolve_the_phase() -> None:
     error = rejected(tomllib.loads((ROOT / "cases" / "acoustic_wave.toml").read_text()),
                      ("time.output_interval=0.5",))

@@ -6,7 +6,10 @@ checks the wall particles' part in the viscous terms (the velocity they reflect,
 ``crates/core/src/boundary/wall.rs``) with the cylinder cases' physics: Bonet-Lok, eq. 7
 viscosity, Mach 0.1, four wall layers, h = 2 dx. Measured (2026-12-14): decay rate
 0.977-0.980 of the exact at 10, 20 and 40 rows with the Shepard wall velocity, 0.954-0.970
-with mirror points; the wall shear within 3-5% likewise.
+with mirror points; the wall shear within 3-5% likewise. Morris's form
+(`physics.physical_viscosity.form = "morris"`, 2026-12-19): 0.962 / 0.983 / 0.987 at 10 /
+20 / 40 rows (Shepard), 0.958 / 0.980 / 0.986 (mirror), the wall shear the same to 0.001:
+it converges on its lattice value 0.987 (the eta^2 softening), where eq. 7 stays at 0.978.
 """
 
 import math
@@ -21,14 +24,14 @@ SOUND_SPEED = 10.0  # Mach 0.1 at U = 1
 LAYERS = 4
 
 
-def _settings() -> dict:
+def _settings(form: str = "paper") -> dict:
     return {
         "gamma": GAMMA,
         "gas_constant": 1.0,
         "kernel_correction": "bonet_lok",
         "adaptive_smoothing": None,
         "artificial_viscosity": None,
-        "physical_viscosity": {"mu": MU},
+        "physical_viscosity": {"mu": MU, "form": form},
         "repulsion": None,
         "density_diffusion": {"delta": 0.1},
         "time_step": {"cfl": 0.25, "viscous": 0.05, "force": 0.25, "dt_max": 1.0,
@@ -36,7 +39,8 @@ def _settings() -> dict:
     }
 
 
-def _decay(rows: int, mirror: bool, t_end: float = 1.0) -> tuple[float, float]:
+def _decay(rows: int, mirror: bool, t_end: float = 1.0, form: str = "paper"
+           ) -> tuple[float, float]:
     """(measured / exact decay rate of the sine mode, measured / exact wall shear impulse
     over the second half of the run)."""
     H = 1.0
@@ -59,7 +63,7 @@ def _decay(rows: int, mirror: bool, t_end: float = 1.0) -> tuple[float, float]:
     }
     margin = LAYERS * dx + 1.0
     domain = {"lo": [0.0, -margin], "hi": [1.0, H + margin], "periodic": [True, False]}
-    sim = _core.Simulation(2, _settings(), particles, domain, threads=1)
+    sim = _core.Simulation(2, _settings(form), particles, domain, threads=1)
     sim.set_wall_force_gauge(p0)
     if mirror:  # each wall particle's reflection in its wall
         offsets = np.zeros_like(x)
@@ -84,9 +88,10 @@ def _decay(rows: int, mirror: bool, t_end: float = 1.0) -> tuple[float, float]:
     return rate / exact_rate, (impulses[-1] - impulses[half]) / exact_impulse
 
 
+@pytest.mark.parametrize("form", ["paper", "morris"])
 @pytest.mark.parametrize("mirror", [False, True])
-def test_shear_between_no_slip_walls_decays_at_the_exact_rate(mirror: bool) -> None:
-    rate, shear = _decay(20, mirror)
+def test_shear_between_no_slip_walls_decays_at_the_exact_rate(mirror: bool, form: str) -> None:
+    rate, shear = _decay(20, mirror, form=form)
     assert abs(rate - 1.0) < 0.05, f"decay rate {rate:.4f} of the exact"
     assert abs(shear - 1.0) < 0.05, f"wall shear {shear:.4f} of the exact"
 

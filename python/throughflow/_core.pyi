@@ -25,6 +25,8 @@ class ArtificialViscositySettings(TypedDict):
 
 class PhysicalViscositySettings(TypedDict):
     mu: float  # dynamic viscosity
+    # "paper" (eq. 7; the default when absent) or "morris" (Morris et al. 1997)
+    form: str
 
 class RepulsionSettings(TypedDict):
     zeta: float

@@ -36,11 +36,26 @@ pub struct ViscositySwitch {
     pub decay: f64,
 }
 
-/// Physical viscosity in the Violeau & Issa form, paper eq. 7.
+/// Physical viscosity, in the paper's form (eq. 7) or Morris's (physics/physical_viscosity.rs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhysicalViscosity {
     /// Dynamic viscosity mu.
     pub mu: f64,
+    pub form: ViscousForm,
+}
+
+/// Which SPH operator stands for mu lap u.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ViscousForm {
+    /// Paper eq. 7 (Violeau & Issa; Monaghan): a force along x_ab from u_ab . x_ab / r^2. On
+    /// a square lattice at h = 2 dx its shear viscosity is 0.964 mu along the lattice axes
+    /// and 1.010 mu along the diagonals (a fourth moment of the kernel sum).
+    #[default]
+    ProjectedOnSeparation,
+    /// Beyond the paper: Morris et al. (1997), a force along u_ab from x_ab . grad W / r^2.
+    /// Its shear viscosity is a second moment of the kernel sum: 0.987 mu in every direction
+    /// on the same lattice (0.999 but for the eta^2 softening).
+    AlongVelocityDifference,
 }
 
 /// Monaghan's short-range repulsive term, paper eqs. 8-9.

@@ -1,5 +1,6 @@
 //! Without correction each pair term is antisymmetric: mass and momentum are conserved to
-//! round-off in a periodic box, total energy to the integrator's second order.
+//! round-off in a periodic box, total energy to the integrator's second order, with either
+//! form of the physical viscosity.
 
 mod common;
 
@@ -7,11 +8,16 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use throughflow_core::diagnostics::global_sums;
 use throughflow_core::settings::{
-    ArtificialViscosity, KernelCorrection, PhysicalViscosity, Repulsion,
+    ArtificialViscosity, KernelCorrection, PhysicalViscosity, Repulsion, ViscousForm,
 };
 use throughflow_core::{SearchBox, Simulation};
 
-fn periodic_run(steps: u64, dt: f64) -> (f64, f64, f64) {
+const FORMS: [ViscousForm; 2] = [
+    ViscousForm::ProjectedOnSeparation,
+    ViscousForm::AlongVelocityDifference,
+];
+
+fn periodic_run(steps: u64, dt: f64, form: ViscousForm) -> (f64, f64, f64) {
     let n = 16;
     let dx = 1.0 / n as f64;
     let mut particles = common::jittered_lattice::<2>(n, dx, 0.1, 1.3, 5);
@@ -25,7 +31,7 @@ fn periodic_run(steps: u64, dt: f64) -> (f64, f64, f64) {
         beta: 2.0,
         switch: None,
     });
-    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01, form });
     settings.repulsion = Some(Repulsion {
         zeta: 0.05,
         exponent: 1.0,
@@ -49,20 +55,24 @@ fn periodic_run(steps: u64, dt: f64) -> (f64, f64, f64) {
 
 #[test]
 fn mass_and_momentum_to_round_off() {
-    let (mass, momentum, _) = periodic_run(50, 1e-3);
-    assert!(mass < 1e-14, "mass drift {mass:e}");
-    assert!(momentum < 1e-14, "momentum drift {momentum:e}");
+    for form in FORMS {
+        let (mass, momentum, _) = periodic_run(50, 1e-3, form);
+        assert!(mass < 1e-14, "{form:?}: mass drift {mass:e}");
+        assert!(momentum < 1e-14, "{form:?}: momentum drift {momentum:e}");
+    }
 }
 
 #[test]
 fn energy_error_is_second_order_in_dt() {
     // Same simulated time, halved step: the energy error must drop by ~4 (bound: > 3).
-    let (_, _, coarse) = periodic_run(40, 2e-3);
-    let (_, _, fine) = periodic_run(80, 1e-3);
-    assert!(coarse < 1e-4, "relative energy error {coarse:e}");
-    assert!(
-        coarse / fine > 3.0,
-        "ratio {} (coarse {coarse:e}, fine {fine:e})",
-        coarse / fine
-    );
+    for form in FORMS {
+        let (_, _, coarse) = periodic_run(40, 2e-3, form);
+        let (_, _, fine) = periodic_run(80, 1e-3, form);
+        assert!(coarse < 1e-4, "{form:?}: relative energy error {coarse:e}");
+        assert!(
+            coarse / fine > 3.0,
+            "{form:?}: ratio {} (coarse {coarse:e}, fine {fine:e})",
+            coarse / fine
+        );
+    }
 }

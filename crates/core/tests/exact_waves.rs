@@ -3,7 +3,7 @@
 
 mod common;
 
-use throughflow_core::settings::{KernelCorrection, PhysicalViscosity};
+use throughflow_core::settings::{KernelCorrection, PhysicalViscosity, ViscousForm};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulation};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -91,18 +91,39 @@ fn acoustic_wave_travels_at_the_sound_speed() {
     assert!(error < 0.005, "wave speed error {error}");
 }
 
-fn shear_wave_decay(correction: KernelCorrection, n: usize) -> f64 {
+/// Which way a shear wave's velocity varies on the square lattice.
+#[derive(Clone, Copy, Debug)]
+enum ShearAxis {
+    /// u_x = U0 sin(k y): the shear is along a lattice axis.
+    Lattice,
+    /// u = U0 (1, -1)/sqrt 2 sin(k (x + y)): the shear is along a lattice diagonal.
+    Diagonal,
+}
+
+fn shear_wave_decay(
+    correction: KernelCorrection,
+    form: ViscousForm,
+    axis: ShearAxis,
+    n: usize,
+) -> f64 {
     let (gamma, rho0, u0, mu) = (1.4, 1.0, 0.01, 0.01);
     let dx = 1.0 / n as f64;
     let p0 = 1.0 / gamma;
     let k = TWO_PI;
+    // the wave vector and the unit velocity direction
+    let (wave, direction) = match axis {
+        ShearAxis::Lattice => ([0.0, k], [1.0, 0.0]),
+        ShearAxis::Diagonal => ([k, k], [0.5f64.sqrt(), -(0.5f64.sqrt())]),
+    };
+    let phase = |x: &[f64; 2]| wave[0] * x[0] + wave[1] * x[1];
     let mut particles = Particles::<2>::new();
     for j in 0..n {
         for i in 0..n {
-            let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            let amplitude = u0 * phase(&x).sin();
             particles.push(ParticleInit {
-                x: [x, y],
-                v: [u0 * (k * y).sin(), 0.0],
+                x,
+                v: [amplitude * direction[0], amplitude * direction[1]],
                 rho: rho0,
                 e: p0 / ((gamma - 1.0) * rho0),
                 m: rho0 * dx * dx,
@@ -112,7 +133,7 @@ fn shear_wave_decay(correction: KernelCorrection, n: usize) -> f64 {
         }
     }
     let mut settings = common::settings(correction);
-    settings.physical_viscosity = Some(PhysicalViscosity { mu });
+    settings.physical_viscosity = Some(PhysicalViscosity { mu, form });
     let sbox = SearchBox::new([0.0, 0.0], [1.0, 1.0], [true, true]).unwrap();
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     let (mut times, mut log_amp) = (Vec::new(), Vec::new());
@@ -120,22 +141,24 @@ fn shear_wave_decay(correction: KernelCorrection, n: usize) -> f64 {
         let t = 0.1 * s as f64;
         sim.advance(t, None).unwrap();
         let p = sim.particles();
-        // Amplitude of the sin(k y) mode of u_x.
+        // Amplitude of the sin mode of u . direction.
         let mut num = 0.0;
         let mut den = 0.0;
         for i in 0..p.len() {
-            let sy = (k * p.x[i][1]).sin();
-            num += p.volume(i) * p.v[i][0] * sy;
-            den += p.volume(i) * sy * sy;
+            let sine = phase(&p.x[i]).sin();
+            let along = p.v[i][0] * direction[0] + p.v[i][1] * direction[1];
+            num += p.volume(i) * along * sine;
+            den += p.volume(i) * sine * sine;
         }
         times.push(t);
         log_amp.push((num / den).ln());
     }
     let measured = -slope(&times, &log_amp);
-    let exact = mu / rho0 * k * k;
-    let error = (measured - exact).abs() / exact;
+    let exact = mu / rho0 * (wave[0] * wave[0] + wave[1] * wave[1]);
+    let error = (measured - exact) / exact;
     println!(
-        "{correction:?}, n = {n}: decay rate {measured:.5}, exact {exact:.5}, error {:.2}%",
+        "{correction:?}, {form:?}, {axis:?}, n = {n}: decay rate {measured:.5}, exact {exact:.5}, \
+         error {:+.2}%",
         100.0 * error
     );
     error
@@ -145,10 +168,66 @@ fn shear_wave_decay(correction: KernelCorrection, n: usize) -> f64 {
 fn shear_wave_decays_at_the_viscous_rate() {
     // h/dx = 2, the paper's 2D ratio (1.3 is too few neighbours in 2D: 15-20% error).
     for n in [32, 64] {
-        let error = shear_wave_decay(KernelCorrection::BonetLok, n);
+        let error = shear_wave_decay(
+            KernelCorrection::BonetLok,
+            ViscousForm::ProjectedOnSeparation,
+            ShearAxis::Lattice,
+            n,
+        );
         assert!(
-            error < 0.05,
+            error.abs() < 0.05,
             "decay-rate error {error} at {n} particles per wavelength"
         );
     }
+    // Morris's form: its lattice error is the eta^2 softening's -1.3% plus the finite
+    // wavelength's (-1.2% at 32 per wavelength, a quarter of that at 64).
+    let error = shear_wave_decay(
+        KernelCorrection::BonetLok,
+        ViscousForm::AlongVelocityDifference,
+        ShearAxis::Lattice,
+        64,
+    );
+    assert!(
+        error.abs() < 0.02,
+        "Morris: decay-rate error {error} at 64 per wavelength"
+    );
+}
+
+#[test]
+fn morris_viscosity_is_the_same_along_the_lattice_axes_and_diagonals() {
+    // On the square lattice the paper's eq. 7 gives 0.964 mu for a shear along the axes and
+    // 1.010 mu along the diagonals (its viscosity is a fourth moment of the kernel sum);
+    // Morris's form gives 0.987 mu both ways (a second moment, less the eta^2 softening).
+    // 32 particles per wavelength both ways (the diagonal wave is sqrt 2 shorter: 45 rows
+    // give it 31.8), so the error of the finite wavelength is the same in both.
+    let rate = |form, axis| {
+        let n = match axis {
+            ShearAxis::Lattice => 32,
+            ShearAxis::Diagonal => 45,
+        };
+        shear_wave_decay(KernelCorrection::BonetLok, form, axis, n)
+    };
+    let morris = ViscousForm::AlongVelocityDifference;
+    let paper = ViscousForm::ProjectedOnSeparation;
+    let (morris_axis, morris_diagonal) = (
+        rate(morris, ShearAxis::Lattice),
+        rate(morris, ShearAxis::Diagonal),
+    );
+    let (paper_axis, paper_diagonal) = (
+        rate(paper, ShearAxis::Lattice),
+        rate(paper, ShearAxis::Diagonal),
+    );
+    assert!(
+        (morris_axis - morris_diagonal).abs() < 0.005,
+        "Morris: anisotropy {morris_axis:+.4} against {morris_diagonal:+.4}"
+    );
+    // the paper's anisotropy, which the test would not see if the two forms were swapped
+    assert!(
+        paper_diagonal - paper_axis > 0.03,
+        "eq. 7: decay-rate errors {paper_axis:+.4} (axes) and {paper_diagonal:+.4} (diagonals)"
+    );
+    assert!(
+        morris_axis.abs() < paper_axis.abs(),
+        "Morris {morris_axis:+.4}, eq. 7 {paper_axis:+.4}"
+    );
 }

@@ -11,7 +11,7 @@ use throughflow_core::correction::BonetLok;
 use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::physics::RateInputs;
 use throughflow_core::settings::{
-    KernelCorrection, PhysicalViscosity, PhysicsSettings, Repulsion, WallContact,
+    KernelCorrection, PhysicalViscosity, PhysicsSettings, Repulsion, ViscousForm, WallContact,
 };
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox};
 use throughflow_neighbors::brute_force_neighbor_list;
@@ -74,7 +74,10 @@ fn forces_with(
     let radii: Vec<f64> = particles.h.iter().map(|h| 2.0 * h).collect();
     let neighbors = brute_force_neighbor_list(&sbox, &particles.x, &radii).unwrap();
     let mut settings = common::settings(correction);
-    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    settings.physical_viscosity = Some(PhysicalViscosity {
+        mu: 0.01,
+        form: ViscousForm::ProjectedOnSeparation,
+    });
     adjust(&mut settings);
     let mut bonet_lok = BonetLok::default();
     let kinds = &particles.kind;
@@ -200,6 +203,17 @@ fn a_moving_fluid_drags_the_body_along() {
     let f = force_on(&particles, KernelCorrection::BonetLok, 0.0);
     assert!(f.viscous[0] > 0.0, "viscous force {:?}", f.viscous);
     assert!(f.viscous[1].abs() < 1e-12 * f.viscous[0]);
+    // Morris's form drags it the same way, and its part is the viscous one
+    let morris = |settings: &mut PhysicsSettings| {
+        settings.physical_viscosity = Some(PhysicalViscosity {
+            mu: 0.01,
+            form: ViscousForm::AlongVelocityDifference,
+        });
+    };
+    let (g, _) = forces_with(&particles, KernelCorrection::BonetLok, 0.0, morris);
+    assert!(g.viscous[0] > 0.0, "Morris: viscous force {:?}", g.viscous);
+    assert!(g.viscous[1].abs() < 1e-12 * g.viscous[0]);
+    assert_eq!(g.pressure, f.pressure);
 }
 
 #[test]

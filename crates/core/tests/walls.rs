@@ -3,7 +3,7 @@
 
 mod common;
 
-use throughflow_core::settings::{KernelCorrection, PhysicalViscosity};
+use throughflow_core::settings::{KernelCorrection, PhysicalViscosity, ViscousForm};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulation};
 
 const GAMMA: f64 = 1.4;
@@ -39,7 +39,10 @@ fn channel(n: usize, rows: usize, layers: usize, v_down: f64) -> (Particles<2>, 
 fn gas_at_rest_on_a_wall_stays_at_rest() {
     let (particles, sbox) = channel(20, 10, 4, 0.0);
     let mut settings = common::settings(KernelCorrection::BonetLok);
-    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    settings.physical_viscosity = Some(PhysicalViscosity {
+        mu: 0.01,
+        form: ViscousForm::ProjectedOnSeparation,
+    });
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     sim.advance(0.05, None).unwrap();
     let p = sim.particles();
@@ -59,7 +62,10 @@ fn gas_at_rest_on_a_wall_stays_at_rest() {
 fn gas_driven_into_a_wall_does_not_cross_it() {
     let (particles, sbox) = channel(20, 10, 4, 0.1);
     let mut settings = common::settings(KernelCorrection::BonetLok);
-    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01 });
+    settings.physical_viscosity = Some(PhysicalViscosity {
+        mu: 0.01,
+        form: ViscousForm::ProjectedOnSeparation,
+    });
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     sim.advance(0.5, None).unwrap(); // the gas would move 1 dx (0.05) into the wall
     let p = sim.particles();

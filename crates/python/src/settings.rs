@@ -8,7 +8,7 @@ use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
     ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, ParticleShifting,
     PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength, StepScheme,
-    TimeStepControl, ViscositySwitch, WallContact,
+    TimeStepControl, ViscositySwitch, ViscousForm, WallContact,
 };
 
 /// The named option of a string key `dotted` (its last part in `d`): the first of
@@ -94,6 +94,14 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         .map(|t| -> PyResult<_> {
             Ok(PhysicalViscosity {
                 mu: required(&t, "mu")?,
+                form: choice(
+                    &t,
+                    "physical_viscosity.form",
+                    &[
+                        ("paper", ViscousForm::ProjectedOnSeparation),
+                        ("morris", ViscousForm::AlongVelocityDifference),
+                    ],
+                )?,
             })
         })
         .transpose()?;

@@ -70,9 +70,17 @@ class ArtificialViscosity(CaseModel):
 
 
 class PhysicalViscosity(CaseModel):
-    """``[physics.physical_viscosity]``: the viscous term of paper eq. 7."""
+    """``[physics.physical_viscosity]``: the physical viscous term, paper eq. 7 by default."""
 
     mu: float = Field(gt=0, description="the dynamic viscosity", examples=[0.01])
+    form: Literal["paper", "morris"] = Field(
+        default="paper",
+        description=("the SPH operator for mu lap u: 'paper' is eq. 7 (a force along the "
+                     "separation, whose viscosity on a lattice is 0.964 mu along its axes "
+                     "and 1.010 mu along its diagonals at h = 2 dx); 'morris' is Morris et "
+                     "al. (1997), a force along the velocity difference, the same 0.987 mu "
+                     "in every direction (beyond the paper)"),
+        examples=["paper"])
 
 
 class Repulsion(CaseModel):

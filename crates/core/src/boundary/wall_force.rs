@@ -144,7 +144,8 @@ fn pair_force<const D: usize>(
         let g = mass * pair.grad[k];
         force.pressure[k] = gauged * g;
         force.repulsion[k] = repulsion * g - p.m[a] * pair.wall_contact * pair.dx[k];
-        force.viscous[k] = pair.viscous * g;
+        // eq. 7's part is along the gradient, Morris's along the velocity difference
+        force.viscous[k] = pair.viscous * g - mass * pair.velocity_difference * pair.du_viscous[k];
         force.artificial[k] = pair.artificial * g;
     }
     force

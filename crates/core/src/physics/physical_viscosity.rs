@@ -1,7 +1,19 @@
-//! Physical viscosity, paper eq. 7 (Violeau & Issa 2007; Monaghan's form):
+//! Physical viscosity, two SPH operators for mu lap u (`ViscousForm`).
+//!
+//! Paper eq. 7 (Violeau & Issa 2007; Monaghan's form):
 //! Pi_ab = -K mu (1/rho_a + 1/rho_b) / (rho_a + rho_b) u_ab . r_ab / (r_ab^2 + eta^2),
 //! used as D u_a/Dt = -sum_b m_b Pi_ab grad W_ab. K = 2 (D + 2) makes the sum converge to
-//! (mu/rho) (lap u + 2 grad div u): K = 8 in 2D, the paper's constant.
+//! (mu/rho) (lap u + 2 grad div u): K = 8 in 2D, the paper's constant. The force is along
+//! x_ab, so it conserves angular momentum; its viscosity comes from a fourth moment of the
+//! kernel sum, which a lattice makes anisotropic (`ViscousForm`).
+//!
+//! Morris, Fox & Zhu (1997), beyond the paper:
+//! D u_a/Dt = sum_b m_b C_ab u_ab, C_ab = 2 mu / (rho_a rho_b) x_ab . grad W_ab / (r^2 + eta^2)
+//! with the plain (uncorrected, symmetric) gradient, so C_ab = C_ba <= 0: the pair forces are
+//! equal and opposite and always dissipate, D e_a/Dt = -1/2 sum_b m_b C_ab |u_ab|^2 conserves
+//! the total energy. Its viscosity is a second moment of the kernel sum, the one the kernel
+//! normalisation fixes, so it is the same in every direction. It converges to (mu/rho)
+//! lap u (no grad div u term) and does not conserve angular momentum.
 
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::settings::PhysicalViscosity;
@@ -30,6 +42,18 @@ impl PhysicalViscosity {
             du_dot_dx,
             1.0 / (r_squared + ETA_SQUARED_OVER_H_SQUARED * h * h),
         )
+    }
+
+    /// Morris's C_ab from 1 / (rho_a rho_b), x_ab . grad W_ab (plain gradient) and
+    /// 1 / (r^2 + eta^2): D u_a/Dt gets m_b C_ab u_ab.
+    #[inline(always)]
+    pub fn velocity_difference_coefficient(
+        &self,
+        inverse_density_product: f64,
+        dx_dot_plain_grad: f64,
+        inverse_softened_r_squared: f64,
+    ) -> f64 {
+        2.0 * self.mu * inverse_density_product * dx_dot_plain_grad * inverse_softened_r_squared
     }
 
     /// Pi_ab from factors the pair loop already holds: 1/rho_a + 1/rho_b, rho_a + rho_b

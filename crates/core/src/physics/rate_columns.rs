@@ -15,6 +15,7 @@ use crate::physics::particle_factors::ParticleFactor;
 use crate::physics::pressure::pressure_factor;
 use crate::physics::rates::{Rate, RateInputs};
 use crate::physics::repulsion::kernel_ratio;
+use crate::settings::{PhysicalViscosity, ViscousForm};
 use crate::vector::{dot, Vector};
 
 /// Per-pair terms of one particle (column k for its k-th neighbour).
@@ -33,7 +34,11 @@ pub struct TermColumns<const D: usize> {
     /// p_a/rho_a^2 + p_b/rho_b^2, times (1 + the repulsive strength) when that is on.
     pressure: Vec<f64>,
     artificial: Vec<f64>,
+    /// Eq. 7's Pi_ab (0 with Morris's form).
     viscous: Vec<f64>,
+    /// Morris's form only: C_ab, and u_a minus b's (for a wall, mirrored) velocity.
+    velocity_difference: Vec<f64>,
+    du_viscous: [Vec<f64>; D],
     density_diffusion: Vec<f64>,
     /// The heat conduction's share of D e_a/Dt (0 for wall pairs), and e_b it reads.
     conduction: Vec<f64>,
@@ -59,6 +64,8 @@ impl<const D: usize> Default for TermColumns<D> {
             pressure: Vec::new(),
             artificial: Vec::new(),
             viscous: Vec::new(),
+            velocity_difference: Vec::new(),
+            du_viscous: std::array::from_fn(|_| Vec::new()),
             density_diffusion: Vec::new(),
             conduction: Vec::new(),
             energy_b: Vec::new(),
@@ -73,7 +80,12 @@ impl<const D: usize> Default for TermColumns<D> {
 
 impl<const D: usize> TermColumns<D> {
     fn resize(&mut self, n: usize) {
-        for column in self.grad.iter_mut().chain(self.momentum.iter_mut()) {
+        for column in self
+            .grad
+            .iter_mut()
+            .chain(self.momentum.iter_mut())
+            .chain(self.du_viscous.iter_mut())
+        {
             column.resize(n, 0.0);
         }
         for column in [
@@ -84,6 +96,7 @@ impl<const D: usize> TermColumns<D> {
             &mut self.pressure,
             &mut self.artificial,
             &mut self.viscous,
+            &mut self.velocity_difference,
             &mut self.density_diffusion,
             &mut self.conduction,
             &mut self.energy_b,
@@ -114,7 +127,7 @@ impl<const D: usize> TermColumns<D> {
         }
         self.models(inputs, fa, batch);
         self.conduction(inputs, a, fa, batch);
-        self.shares(fa, batch);
+        self.shares(inputs, fa, batch);
         self.add_up(inputs, fa, batch, rate);
     }
 
@@ -205,7 +218,7 @@ impl<const D: usize> TermColumns<D> {
         }
         let viscous = &mut self.viscous[..n];
         match settings.physical_viscosity {
-            Some(visc) => {
+            Some(visc) if visc.form == ViscousForm::ProjectedOnSeparation => {
                 let inverse_density_b = &batch.inverse_density_b[..n];
                 for k in 0..n {
                     viscous[k] = visc.pi_from(
@@ -217,9 +230,13 @@ impl<const D: usize> TermColumns<D> {
                     );
                 }
             }
-            None => viscous.fill(0.0),
+            _ => viscous.fill(0.0),
         }
-        if settings.density_diffusion.is_some() || settings.heat_conduction.is_some() {
+        let along_velocity_difference = along_velocity_difference(inputs);
+        if settings.density_diffusion.is_some()
+            || settings.heat_conduction.is_some()
+            || along_velocity_difference.is_some()
+        {
             let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
             let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
             let dx_dot_plain_grad = &mut self.dx_dot_plain_grad[..n];
@@ -246,6 +263,25 @@ impl<const D: usize> TermColumns<D> {
                 }
             }
             None => density_diffusion.fill(0.0),
+        }
+        if let Some(visc) = along_velocity_difference {
+            let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_viscous_b[i][..n]);
+            let du_viscous: [&mut [f64]; D] = self.du_viscous.each_mut().map(|c| &mut c[..n]);
+            for i in 0..D {
+                for k in 0..n {
+                    du_viscous[i][k] = fa.v[i] - v_viscous_b[i][k];
+                }
+            }
+            let (inverse_density_b, dx_dot_plain_grad) =
+                (&batch.inverse_density_b[..n], &self.dx_dot_plain_grad[..n]);
+            let coefficient = &mut self.velocity_difference[..n];
+            for k in 0..n {
+                coefficient[k] = visc.velocity_difference_coefficient(
+                    fa.inverse_density * inverse_density_b[k],
+                    dx_dot_plain_grad[k],
+                    inverse_softened[k],
+                );
+            }
         }
     }
 
@@ -289,7 +325,7 @@ impl<const D: usize> TermColumns<D> {
     }
 
     /// Each pair's share of D rho_a/Dt, D u_a/Dt (before the wall contact) and D e_a/Dt.
-    fn shares(&mut self, fa: &ParticleFactor<D>, batch: &PairBatch<D>) {
+    fn shares(&mut self, inputs: &RateInputs<'_, D>, fa: &ParticleFactor<D>, batch: &PairBatch<D>) {
         let n = batch.len();
         let (m_b, volume_b) = (&batch.m_b[..n], &batch.volume_b[..n]);
         let grad: [&[f64]; D] = std::array::from_fn(|i| &self.grad[i][..n]);
@@ -309,6 +345,21 @@ impl<const D: usize> TermColumns<D> {
                 momentum[i][k] = m_b[k] * factor * grad[i][k];
             }
             energy[k] = 0.5 * m_b[k] * factor * du_dot_grad[k];
+        }
+        if along_velocity_difference(inputs).is_some() {
+            // Morris's term: -m_b C_ab u_ab into the momentum share (D u_a/Dt subtracts it)
+            // and -1/2 m_b C_ab |u_ab|^2 into the energy share.
+            let du_viscous: [&[f64]; D] = std::array::from_fn(|i| &self.du_viscous[i][..n]);
+            let coefficient = &self.velocity_difference[..n];
+            for k in 0..n {
+                let share = m_b[k] * coefficient[k];
+                let mut du_squared = 0.0;
+                for i in 0..D {
+                    momentum[i][k] -= share * du_viscous[i][k];
+                    du_squared += du_viscous[i][k] * du_viscous[i][k];
+                }
+                energy[k] -= 0.5 * share * du_squared;
+            }
         }
     }
 
@@ -373,4 +424,14 @@ impl<const D: usize> TermColumns<D> {
         }
         rate.de = de;
     }
+}
+
+/// The physical viscosity when it takes Morris's form.
+fn along_velocity_difference<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+) -> Option<PhysicalViscosity> {
+    inputs
+        .settings
+        .physical_viscosity
+        .filter(|visc| visc.form == ViscousForm::AlongVelocityDifference)
 }

@@ -24,7 +24,7 @@ use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::pressure::pressure_factor;
 use crate::physics::rate_columns::TermColumns;
-use crate::settings::PhysicsSettings;
+use crate::settings::{PhysicsSettings, ViscousForm};
 use crate::vector::{dot, Vector};
 
 /// Everything the rates pass reads.
@@ -216,7 +216,12 @@ pub(crate) struct PairTerms<const D: usize> {
     /// p_a/rho_a^2 + p_b/rho_b^2 alone (the wall force tells the repulsion apart by it).
     pub plain_pressure: f64,
     pub artificial: f64,
+    /// Eq. 7's Pi_ab (0 with Morris's form).
     pub viscous: f64,
+    /// Morris's form: C_ab (0 with eq. 7's). D u_a/Dt gets m_b C_ab du_viscous.
+    pub velocity_difference: f64,
+    /// u_a - u_b, with a wall's mirrored velocity for u_b.
+    pub du_viscous: Vector<D>,
     /// With b a wall particle: (artificial + viscous) times the difference between the
     /// mirrored and the own-velocity du . grad, which the energy rate adds.
     pub wall_viscous_correction: Option<f64>,
@@ -300,15 +305,27 @@ pub(crate) fn pair_terms<const D: usize>(
                 inverse_softened,
             )
     });
-    let viscous = settings.physical_viscosity.map_or(0.0, |visc| {
-        visc.pi_from(
-            D,
-            fa.inverse_density + fb.inverse_density,
-            rho_a + rho_b,
-            du_dot_dx,
-            inverse_softened,
-        )
-    });
+    let (viscous, velocity_difference) = match settings.physical_viscosity {
+        Some(visc) if visc.form == ViscousForm::ProjectedOnSeparation => {
+            let pi = visc.pi_from(
+                D,
+                fa.inverse_density + fb.inverse_density,
+                rho_a + rho_b,
+                du_dot_dx,
+                inverse_softened,
+            );
+            (pi, 0.0)
+        }
+        Some(visc) => {
+            let coefficient = visc.velocity_difference_coefficient(
+                fa.inverse_density * fb.inverse_density,
+                dot(&dx, &raw_grad),
+                inverse_softened,
+            );
+            (0.0, coefficient)
+        }
+        None => (0.0, 0.0),
+    };
     let density_diffusion = match settings.density_diffusion {
         Some(diffusion) => diffusion.rate(
             h,
@@ -343,6 +360,8 @@ pub(crate) fn pair_terms<const D: usize>(
         plain_pressure,
         artificial,
         viscous,
+        velocity_difference,
+        du_viscous,
         wall_viscous_correction,
         density_diffusion,
         heat_conduction,
@@ -384,7 +403,10 @@ mod tests {
                     decay: 0.2,
                 }),
             }),
-            physical_viscosity: Some(PhysicalViscosity { mu: 0.01 }),
+            physical_viscosity: Some(PhysicalViscosity {
+                mu: 0.01,
+                form: ViscousForm::ProjectedOnSeparation,
+            }),
             repulsion: Some(Repulsion {
                 zeta: 0.05,
                 exponent,
@@ -484,10 +506,15 @@ mod tests {
             rate.drho +=
                 p.rho[a] * inputs.factors[b].volume * pair.du_dot_grad + pair.density_diffusion;
             let factor = pair.total();
+            let share = mb * pair.velocity_difference;
             for k in 0..2 {
-                rate.dv[k] -= mb * factor * pair.grad[k] - pair.wall_contact * pair.dx[k];
+                let mut momentum = mb * factor * pair.grad[k];
+                momentum -= share * pair.du_viscous[k];
+                rate.dv[k] -= momentum - pair.wall_contact * pair.dx[k];
             }
-            rate.de += 0.5 * mb * factor * pair.du_dot_grad;
+            let mut energy = 0.5 * mb * factor * pair.du_dot_grad;
+            energy -= 0.5 * share * dot(&pair.du_viscous, &pair.du_viscous);
+            rate.de += energy;
             if let Some(correction) = pair.wall_viscous_correction {
                 rate.de += 0.5 * mb * correction;
             }
@@ -568,6 +595,20 @@ mod tests {
         settings.density_diffusion = None;
         settings.heat_conduction = None;
         settings.wall_contact = None;
+        check_bitwise(&settings);
+    }
+
+    #[test]
+    fn column_pass_is_bitwise_the_scalar_pair_loop_with_morris_viscosity() {
+        let mut settings = all_models(1.0);
+        settings.physical_viscosity = Some(PhysicalViscosity {
+            mu: 0.01,
+            form: ViscousForm::AlongVelocityDifference,
+        });
+        check_bitwise(&settings);
+        // and with nothing else that needs x_ab . grad W (its own branch fills that column)
+        settings.density_diffusion = None;
+        settings.heat_conduction = None;
         check_bitwise(&settings);
     }
 }
