@@ -24,13 +24,15 @@ ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_CASE = ROOT / "cases" / "cylinder_re40_nonreflecting.toml"
 
 
-def profile(case_path: Path, nx: int, steps: int, warmup: int, threads: int) -> dict:
-    """Per-pass seconds over ``steps`` steps after ``warmup`` (nx = 0: the case's spacing)."""
+def profile(case_path: Path, nx: int, steps: int, warmup: int, threads: int,
+            settings: tuple[str, ...] = ()) -> dict:
+    """Per-pass seconds over ``steps`` steps after ``warmup`` (nx = 0: the case's spacing),
+    with the case's keys changed by ``settings`` (``KEY=VALUE``, as ``throughflow run --set``)."""
     from throughflow.case import load_case
     from throughflow.runner import new_simulation
 
     overrides = [f"setup.spacing_ratio={1.0 / nx}"] if nx > 0 else []
-    case = load_case(case_path, overrides)
+    case = load_case(case_path, [*overrides, *settings])
     sim = new_simulation(case, case.setup_spec.make_initial(case), threads)
     sim.advance(1e300, warmup)
     before = sim.pass_seconds()
@@ -68,8 +70,11 @@ def main() -> None:
     parser.add_argument("--warmup", type=int, default=5)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument("--set", dest="settings", action="append", default=[],
+                        metavar="KEY=VALUE", help="change a case key, as throughflow run --set")
     args = parser.parse_args()
-    row = profile(args.case, args.nx, args.steps, args.warmup, args.threads)
+    row = profile(args.case, args.nx, args.steps, args.warmup, args.threads,
+                  tuple(args.settings))
     print(table(row))
     if args.json is not None:
         args.json.write_text(json.dumps(
