@@ -3,9 +3,10 @@
 //! Paper eq. 7 (Violeau & Issa 2007; Monaghan's form):
 //! Pi_ab = -K mu (1/rho_a + 1/rho_b) / (rho_a + rho_b) u_ab . r_ab / (r_ab^2 + eta^2),
 //! used as D u_a/Dt = -sum_b m_b Pi_ab grad W_ab. K = 2 (D + 2) makes the sum converge to
-//! (mu/rho) (lap u + 2 grad div u): K = 8 in 2D, the paper's constant. The force is along
-//! x_ab, so it conserves angular momentum; its viscosity comes from a fourth moment of the
-//! kernel sum, which a lattice makes anisotropic (`ViscousForm`).
+//! (mu/rho) (lap u + 2 grad div u): K = 8 in 2D, the paper's constant. With the plain
+//! gradient the force is along x_ab and conserves angular momentum (the Bonet-Lok gradient
+//! turns it slightly); its viscosity comes from a fourth moment of the kernel sum, which a
+//! lattice makes anisotropic (`ViscousForm`).
 //!
 //! Morris, Fox & Zhu (1997), beyond the paper:
 //! D u_a/Dt = sum_b m_b C_ab u_ab, C_ab = 2 mu / (rho_a rho_b) x_ab . grad W_ab / (r^2 + eta^2)
@@ -14,6 +15,9 @@
 //! the total energy. Its viscosity is a second moment of the kernel sum, the one the kernel
 //! normalisation fixes, so it is the same in every direction. It converges to (mu/rho)
 //! lap u (no grad div u term) and does not conserve angular momentum.
+//!
+//! In both, a wall particle's u_b is its no-slip velocity (boundary/wall.rs), and a wall
+//! pair's heating is half the pair's dissipation, as for a fluid pair.
 
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::settings::PhysicalViscosity;
