@@ -23,26 +23,19 @@ from throughflow import plots
 from throughflow.io.run_dir import load_run
 
 HERE = Path(__file__).resolve().parent
-REFERENCE = HERE.parents[1] / ".." / "shared" / "reference" / "cylinder_re40_w8"
+sys.path.insert(0, str(HERE))
+from run import cp_deviation, reference  # noqa: E402  (this folder's comparison with the reference)
+
 FIGURES = ("recirculation_length", "cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous",
            "separation_angle_shear_deg", "separation_angle_deg", "cp_rms_mean", "cl_mean",
            "steady_change", "particles_inside_body", "wall_seconds", "n_particles")
 
 
 def reference_figures() -> dict[str, float]:
-    best = json.loads((REFERENCE / "summary.json").read_text())["best"]
+    best = reference()["best"]
     return {"recirculation_length": best["L_over_D"], "cd_mean": best["Cd"],
             "cd_pressure": best["Cd_pressure"], "cd_viscous": best["Cd_viscous"],
             "separation_angle_deg": best["separation_angle_deg"]}
-
-
-def cp_deviation(summary: dict, key: str) -> dict[str, float]:
-    """The largest and the mean |cp - cp_ref| of a summary's cp(theta) list."""
-    table = np.loadtxt(REFERENCE / "cp_theta.csv", delimiter=",", skiprows=1)
-    cp = np.array(summary[key])
-    deviation = np.abs(cp[:, 1] - np.interp(cp[:, 0], table[:, 0], table[:, 1]))
-    return {"max": float(deviation.max()), "at_theta_deg": float(cp[deviation.argmax(), 0]),
-            "mean": float(deviation.mean())}
 
 
 def read_run(folder: Path) -> dict:
@@ -55,8 +48,9 @@ def read_run(folder: Path) -> dict:
            "shift_speed": (physics.get("particle_shifting") or {}).get("speed"),
            "heat_conduction": physics.get("heat_conduction") is not None}
     row.update({key: summary.get(key) for key in FIGURES})
-    row["cp_deviation_mls"] = cp_deviation(summary, "cp_theta")
-    row["cp_deviation_traction"] = cp_deviation(summary, "cp_theta_traction")
+    ref = reference()
+    row["cp_deviation_mls"] = cp_deviation(np.array(summary["cp_theta"]), ref)
+    row["cp_deviation_traction"] = cp_deviation(np.array(summary["cp_theta_traction"]), ref)
     return row
 
 

@@ -288,6 +288,9 @@ pub(crate) fn pair_terms<const D: usize>(
     let du_viscous = mirrored.unwrap_or(du);
     let du_dot_dx = dot(&du_viscous, &dx);
     let inverse_softened = 1.0 / (r2 + ETA_SQUARED_OVER_H_SQUARED * h * h);
+    // x_ab . grad W_ab with the plain gradient: Morris's viscosity, the density diffusion's
+    // and the heat conduction's
+    let dx_dot_plain_grad = dot(&dx, &raw_grad);
     let plain_pressure = pressure_factor(fa.pressure_half, fb.pressure_half);
     let mut pressure = plain_pressure;
     if let Some(rep) = settings.repulsion {
@@ -319,7 +322,7 @@ pub(crate) fn pair_terms<const D: usize>(
         Some(visc) => {
             let coefficient = visc.velocity_difference_coefficient(
                 fa.inverse_density * fb.inverse_density,
-                dot(&dx, &raw_grad),
+                dx_dot_plain_grad,
                 inverse_softened,
             );
             (0.0, coefficient)
@@ -332,7 +335,7 @@ pub(crate) fn pair_terms<const D: usize>(
             0.5 * (fa.c + fb.c),
             rho_a - rho_b,
             fb.volume,
-            dot(&dx, &raw_grad),
+            dx_dot_plain_grad,
             inverse_softened,
         ),
         _ => 0.0,
@@ -342,7 +345,7 @@ pub(crate) fn pair_terms<const D: usize>(
             inputs.particles.e[a] - inputs.particles.e[b],
             fb.m,
             fa.inverse_density * fb.inverse_density,
-            dot(&dx, &raw_grad),
+            dx_dot_plain_grad,
             inverse_softened,
         ),
         _ => 0.0,
