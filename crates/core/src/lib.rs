@@ -11,6 +11,7 @@ pub mod error;
 pub mod integrate;
 pub mod kernel;
 pub mod particles;
+pub mod permutation;
 pub mod physics;
 pub mod settings;
 pub mod simulation;

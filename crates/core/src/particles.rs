@@ -5,6 +5,7 @@
 //! deterministic `swap_remove` done in descending index order, so the layout after a step
 //! depends only on the state, never on thread timing.
 
+use crate::permutation::Permutation;
 use crate::vector::Vector;
 
 /// What a particle is. The `u8` codes cross into Python (see `ParticleKind::code`) but Rust
@@ -185,27 +186,32 @@ impl<const D: usize> Particles<D> {
         }
     }
 
-    /// Put the particles in the order `order` (entry t: the index that moves to slot t, each
-    /// index once). Ids travel with their particles; the neighbour search hands out cell
-    /// orders that make memory order follow space (see `Simulation::step`).
-    pub fn permute(&mut self, order: &[u32]) {
-        assert_eq!(order.len(), self.len(), "a permutation of every particle");
-        permute(&mut self.x, order);
-        permute(&mut self.v, order);
-        permute(&mut self.rho, order);
-        permute(&mut self.e, order);
-        permute(&mut self.p, order);
-        permute(&mut self.c, order);
-        permute(&mut self.m, order);
-        permute(&mut self.h, order);
-        permute(&mut self.kind, order);
-        permute(&mut self.id, order);
-        permute(&mut self.drho, order);
-        permute(&mut self.dv, order);
-        permute(&mut self.de, order);
-        permute(&mut self.alpha, order);
-        permute(&mut self.dalpha, order);
-        permute(&mut self.lattice_volume, order);
+    /// Put the particles in the order of `permutation` (slot t takes the particle at index
+    /// `order[t]`). Ids travel with their particles; the neighbour search hands out cell
+    /// orders that make memory order follow space (see `Simulation::step`). In place: no
+    /// field is copied into a new allocation (`permutation.rs`).
+    pub fn permute(&mut self, permutation: &Permutation) {
+        assert_eq!(
+            permutation.len(),
+            self.len(),
+            "a permutation of every particle"
+        );
+        permutation.apply(&mut self.x);
+        permutation.apply(&mut self.v);
+        permutation.apply(&mut self.rho);
+        permutation.apply(&mut self.e);
+        permutation.apply(&mut self.p);
+        permutation.apply(&mut self.c);
+        permutation.apply(&mut self.m);
+        permutation.apply(&mut self.h);
+        permutation.apply(&mut self.kind);
+        permutation.apply(&mut self.id);
+        permutation.apply(&mut self.drho);
+        permutation.apply(&mut self.dv);
+        permutation.apply(&mut self.de);
+        permutation.apply(&mut self.alpha);
+        permutation.apply(&mut self.dalpha);
+        permutation.apply(&mut self.lattice_volume);
     }
 
     /// The particle's volume m / rho.
@@ -213,11 +219,6 @@ impl<const D: usize> Particles<D> {
     pub fn volume(&self, i: usize) -> f64 {
         self.m[i] / self.rho[i]
     }
-}
-
-/// `values[t] = old values[order[t]]`.
-pub fn permute<T: Copy>(values: &mut Vec<T>, order: &[u32]) {
-    *values = order.iter().map(|&i| values[i as usize]).collect();
 }
 
 #[cfg(test)]
@@ -261,7 +262,7 @@ mod tests {
             let i = p.push(init(k as f64));
             p.drho[i] = 10.0 * k as f64;
         }
-        p.permute(&[2, 0, 3, 1]);
+        p.permute(&Permutation::new(&[2, 0, 3, 1]));
         assert_eq!(p.id, vec![2, 0, 3, 1]);
         for i in 0..4 {
             assert_eq!(p.x[i][0], p.id[i] as f64);

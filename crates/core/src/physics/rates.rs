@@ -68,18 +68,27 @@ impl<const D: usize> Default for Rate<D> {
 /// Rates for every particle (zero for walls), with the Bonet-Lok correction that
 /// `inputs.correction` holds (or none).
 pub fn compute_rates<const D: usize>(inputs: &RateInputs<'_, D>) -> Vec<Rate<D>> {
+    let mut rates = Vec::new();
+    compute_rates_into(inputs, &mut rates);
+    rates
+}
+
+/// `compute_rates` into `rates` (resized to one per particle), reusing its allocation.
+pub fn compute_rates_into<const D: usize>(inputs: &RateInputs<'_, D>, rates: &mut Vec<Rate<D>>) {
     let n = inputs.particles.len();
-    (0..n)
-        .into_par_iter()
-        .map_init(PairScratch::default, |scratch, a| {
-            if !inputs.particles.kind[a].has_rates() {
-                return Rate::default();
-            }
-            scratch.fill(inputs, a);
-            let correction = inputs.correction.map(|c| c.at(a));
-            rate_of(inputs, a, correction.as_ref(), scratch)
-        })
-        .collect()
+    rates.clear();
+    rates.par_extend(
+        (0..n)
+            .into_par_iter()
+            .map_init(PairScratch::default, |scratch, a| {
+                if !inputs.particles.kind[a].has_rates() {
+                    return Rate::default();
+                }
+                scratch.fill(inputs, a);
+                let correction = inputs.correction.map(|c| c.at(a));
+                rate_of(inputs, a, correction.as_ref(), scratch)
+            }),
+    );
 }
 
 /// Rates for every particle with the Bonet-Lok correction computed in the same pass: each
@@ -89,8 +98,23 @@ pub fn compute_corrected_rates<const D: usize>(
     inputs: &RateInputs<'_, D>,
     correction: &mut BonetLok<D>,
 ) -> Vec<Rate<D>> {
+    let mut rates = Vec::new();
+    compute_corrected_rates_into(inputs, correction, &mut rates);
+    rates
+}
+
+/// `compute_corrected_rates` into `rates` (resized to one per particle), reusing its
+/// allocation: the simulation keeps one rates vector for all its evaluations, so a step
+/// allocates none (a fresh 40 B per particle each evaluation landed in either thread's
+/// malloc arena, and the peak memory moved by that much from run to run).
+pub fn compute_corrected_rates_into<const D: usize>(
+    inputs: &RateInputs<'_, D>,
+    correction: &mut BonetLok<D>,
+    rates: &mut Vec<Rate<D>>,
+) {
     let n = inputs.particles.len();
-    let mut rates = vec![Rate::default(); n];
+    rates.clear();
+    rates.resize(n, Rate::default());
     let (shepard, inverse_shepard, grad_shepard, inverse_moment) = correction.columns_mut(n);
     // (an integer sum: the same for any split of the work)
     let singular: usize = rates
@@ -120,7 +144,6 @@ pub fn compute_corrected_rates<const D: usize>(
         )
         .sum();
     correction.singular_count = singular;
-    rates
 }
 
 /// What a thread keeps between particles: the current particle's pairs and their terms,

@@ -145,6 +145,7 @@ impl<const D: usize> Simulation<D> {
             factors: Default::default(),
             radii: Vec::new(),
             previous_rates: Vec::new(),
+            rates: Vec::new(),
             area: Vec::new(),
             area_slope: Vec::new(),
             zones,

@@ -42,7 +42,7 @@ use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::particle_shifting::apply_shifts;
-use crate::physics::rates::{compute_corrected_rates, compute_rates, Rate, RateInputs};
+use crate::physics::rates::{compute_corrected_rates_into, compute_rates_into, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
 use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme};
 
@@ -60,6 +60,9 @@ pub struct Simulation<const D: usize> {
     factors: ParticleFactors<D>,
     radii: Vec<f64>,
     previous_rates: Vec<Rate<D>>,
+    /// The last evaluation's rates: one vector for every evaluation, so a step allocates
+    /// none (see `compute_corrected_rates_into`).
+    rates: Vec<Rate<D>>,
     /// Cross-section A and dA/dx at each particle (quasi-1D duct only; empty otherwise).
     area: Vec<f64>,
     area_slope: Vec<f64>,
@@ -153,6 +156,7 @@ impl<const D: usize> Simulation<D> {
             factors: ParticleFactors::default(),
             radii: Vec::new(),
             previous_rates: Vec::new(),
+            rates: Vec::new(),
             area: Vec::new(),
             area_slope: Vec::new(),
             has_walls,
@@ -177,13 +181,8 @@ impl<const D: usize> Simulation<D> {
             pass_times: PassTimes::default(),
         };
         sim.update_state()?;
-        let rates = sim.evaluate_rates(true)?;
-        for (i, r) in rates.iter().enumerate() {
-            sim.particles.drho[i] = r.drho;
-            sim.particles.dv[i] = r.dv;
-            sim.particles.de[i] = r.de;
-            sim.particles.dalpha[i] = r.dalpha;
-        }
+        sim.evaluate_rates(true)?;
+        sim.store_rates();
         sim.check_state()?;
         sim.next_step = stable_time_step(&sim.particles, &sim.settings);
         // The clock counts the steps only, not this set-up evaluation.
@@ -293,13 +292,10 @@ impl<const D: usize> Simulation<D> {
         self.update_state()?;
         self.pass_times.book(Pass::Integrate, clock);
         let two = self.settings.time_step.scheme == StepScheme::TwoEvaluations;
-        {
-            // (dropped before the second evaluation allocates its own: memory per particle)
-            let rates = self.evaluate_rates(!two)?;
-            clock = Instant::now();
-            correct(&mut self.particles, dt, &previous, &rates);
-            clock = self.pass_times.book(Pass::Integrate, clock);
-        }
+        self.evaluate_rates(!two)?;
+        clock = Instant::now();
+        correct(&mut self.particles, dt, &previous, &self.rates);
+        clock = self.pass_times.book(Pass::Integrate, clock);
         if let Some(shifting) = self.settings.particle_shifting {
             // After the kick, so the second evaluation sees the step's final positions; the
             // shifts (far below a spacing) leave the neighbour lists standing.
@@ -328,14 +324,9 @@ impl<const D: usize> Simulation<D> {
         }
         if two {
             // Rates of the corrected state at the same positions: the neighbour lists stand.
-            let rates = self.rates_at_current_positions(true);
+            self.rates_at_current_positions(true);
             clock = Instant::now();
-            for (i, r) in rates.iter().enumerate() {
-                self.particles.drho[i] = r.drho;
-                self.particles.dv[i] = r.dv;
-                self.particles.de[i] = r.de;
-                self.particles.dalpha[i] = r.dalpha;
-            }
+            self.store_rates();
             self.pass_times.book(Pass::Integrate, clock);
         }
         clock = Instant::now();
@@ -417,9 +408,19 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Neighbour search, then the rates at the current positions and state (`last`: this
-    /// evaluation ends the step, see `rates_at_current_positions`).
-    fn evaluate_rates(&mut self, last: bool) -> Result<Vec<Rate<D>>, SimError> {
+    /// The last evaluation's rates into the store (the rates a step starts from).
+    fn store_rates(&mut self) {
+        for (i, r) in self.rates.iter().enumerate() {
+            self.particles.drho[i] = r.drho;
+            self.particles.dv[i] = r.dv;
+            self.particles.de[i] = r.de;
+            self.particles.dalpha[i] = r.dalpha;
+        }
+    }
+
+    /// Neighbour search, then the rates at the current positions and state into `rates`
+    /// (`last`: this evaluation ends the step, see `rates_at_current_positions`).
+    fn evaluate_rates(&mut self, last: bool) -> Result<(), SimError> {
         let clock = Instant::now();
         self.fill_radii();
         self.search.update(
@@ -429,14 +430,15 @@ impl<const D: usize> Simulation<D> {
             &mut self.neighbors,
         )?;
         self.pass_times.book(Pass::NeighborSearch, clock);
-        Ok(self.rates_at_current_positions(last))
+        self.rates_at_current_positions(last);
+        Ok(())
     }
 
     /// Zone conditions, wall states, correction pass and rates pass, with the neighbour
     /// lists of the last search. When the evaluation is the step's `last`, the force on the
     /// walls is measured too (it describes the state the step ends in; an earlier
     /// evaluation's would be overwritten unread).
-    fn rates_at_current_positions(&mut self, last: bool) -> Vec<Rate<D>> {
+    fn rates_at_current_positions(&mut self, last: bool) {
         let mut clock = Instant::now();
         if !self.zones.is_empty() {
             self.apply_conditions();
@@ -464,21 +466,19 @@ impl<const D: usize> Simulation<D> {
                 .has_walls
                 .then_some(self.wall_viscous_velocity.as_slice()),
         };
-        let rates = match self.settings.kernel_correction {
-            KernelCorrection::None => compute_rates(&inputs),
+        match self.settings.kernel_correction {
+            KernelCorrection::None => compute_rates_into(&inputs, &mut self.rates),
             KernelCorrection::BonetLok => {
-                let rates = compute_corrected_rates(&inputs, &mut self.correction);
+                compute_corrected_rates_into(&inputs, &mut self.correction, &mut self.rates);
                 inputs.correction = Some(&self.correction);
-                rates
             }
-        };
+        }
         clock = self.pass_times.book(Pass::Rates, clock);
         if self.has_walls && last {
             self.wall_particle_forces = wall_particle_forces(&inputs, self.wall_force_gauge);
             self.wall_force = total_force(&self.wall_particle_forces);
             self.pass_times.book(Pass::WallForce, clock);
         }
-        rates
     }
 
     /// Inflow particles move with their zone's velocity (paper: with the prescribed velocity).

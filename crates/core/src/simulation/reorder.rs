@@ -2,7 +2,7 @@
 //! search's cell order every few steps.
 
 use super::Simulation;
-use crate::particles::permute;
+use crate::permutation::Permutation;
 
 /// Steps between re-sorts of the particle store into the search's cell order. Births append
 /// and removals swap the last particle into the hole, so a long run scatters neighbours
@@ -29,10 +29,11 @@ impl<const D: usize> Simulation<D> {
             return;
         }
         let order = order.to_vec();
-        self.particles.permute(&order);
-        permute(&mut self.membership, &order);
+        let permutation = Permutation::new(&order);
+        self.particles.permute(&permutation);
+        permutation.apply(&mut self.membership);
         if self.wall_viscous_velocity.len() == order.len() {
-            permute(&mut self.wall_viscous_velocity, &order);
+            permutation.apply(&mut self.wall_viscous_velocity);
         }
     }
 }
