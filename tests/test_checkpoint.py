@@ -17,6 +17,7 @@ import pytest
 from throughflow import _core
 from throughflow.case import load_case
 from throughflow.io import checkpoint as ckpt
+from throughflow.io.paraview import read_pvd
 from throughflow.io.run_dir import load_run
 from throughflow.runner import physics_settings, run
 
@@ -121,19 +122,41 @@ def test_sigint_writes_a_checkpoint_and_exits_130(reference_run, tmp_path) -> No
     assert all(after[name] >= seconds for name, seconds in before.items())
 
 
-def test_restart_of_another_case_is_refused_with_the_key(tmp_path) -> None:
-    folder = tmp_path / "run"
+def stopped_run(folder: Path) -> Path:
+    """The nozzle run stopped by SIGINT after its first checkpoint."""
     process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
     wait_for_checkpoint(folder, process)
     process.send_signal(signal.SIGINT)
     process.communicate(timeout=60)
     if process.returncode == 0:
         pytest.skip("the run finished before the signal")
+    return folder
+
+
+def test_restart_of_another_case_is_refused_with_the_key(tmp_path) -> None:
+    folder = stopped_run(tmp_path / "run")
     other = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
                     "--set", "time_step.cfl=0.2")
     out, err = other.communicate(timeout=60)
     assert other.returncode == 2
     assert "time_step.cfl" in err and "Traceback" not in err
+
+
+def test_a_restart_may_write_snapshots_more_often(reference_run, tmp_path) -> None:
+    folder = stopped_run(tmp_path / "denser")
+    restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
+                        "--set", "output.snapshot_every=5", "--set", "output.paraview=false")
+    out, err = restarted.communicate(timeout=300)
+    assert restarted.returncode == 0, err
+    # the same run, with more snapshots after the restart
+    assert filecmp.cmp(reference_run / "diagnostics.csv", folder / "diagnostics.csv",
+                       shallow=False)
+    a, b = final_snapshot(reference_run), final_snapshot(folder)
+    assert all(np.array_equal(a[name], b[name]) for name in a)
+    assert len(load_run(folder).snapshots) > len(load_run(reference_run).snapshots)
+    # paraview off after the restart: the series lists the VTUs kept on disk, none removed
+    listed = {path.name for _, path in read_pvd(folder / "paraview" / "particles.pvd")}
+    assert listed and listed == {path.name for path in (folder / "paraview").glob("*.vtu")}
 
 
 def test_restart_without_a_checkpoint_says_so(tmp_path) -> None:

@@ -1,4 +1,4 @@
-"""The ``throughflow`` command: ``run``, ``validate`` and ``info``.
+"""The ``throughflow`` command: ``run``, ``validate``, ``animate`` and ``info``.
 
 Exit codes: 0 success, 1 the simulation failed (or the core is not built), 2 bad input (case
 file, ``--set`` override or command line), 130 interrupted. Bad input is reported as the
@@ -76,7 +76,7 @@ def cli() -> None:
               help="Folder for the run's files (created; existing files are replaced).")
 @click.option("--restart", "restart_dir", type=click.Path(file_okay=False, path_type=Path),
               help="Continue the run in this folder from its newest checkpoint (the same "
-                   "case; only [run] keys may change).")
+                   "case; only [run] and [output] keys may change).")
 @_set_option
 @click.option("--threads", type=click.IntRange(min=0), default=None,
               help="Threads for the solver, 0 for all cores (overrides run.threads).")
@@ -158,6 +158,31 @@ def validate_command(case_file: Path, overrides: tuple[str, ...], as_json: bool)
     click.echo(f"ok: {case_file}")
     for line in _describe(case):
         click.echo(f"  {line}")
+
+
+@cli.command("animate")
+@click.argument("run_dir", metavar="RUN", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path),
+              help="The animation file, .gif or .mp4 (default RUN/plots/animation.gif).")
+@click.option("--fps", type=click.FloatRange(min=0, min_open=True), default=10.0,
+              show_default=True, help="Frames per second.")
+@click.option("--from", "start", type=float, default=float("-inf"),
+              help="The first snapshot time to show (the case's time units).")
+@click.option("--to", "end", type=float, default=float("inf"),
+              help="The last snapshot time to show.")
+def animate_command(run_dir: Path, out: Path | None, fps: float, start: float,
+                    end: float) -> None:
+    """Animate the run in RUN, one frame per snapshot (speed contours for the cylinder
+    cases). For a smooth wake write snapshots more often, e.g. run with --set
+    output.snapshot_every=2."""
+    from throughflow.animation import AnimationError, animate
+
+    try:
+        path = animate(run_dir, out, fps=fps, start=start, end=end)
+    except (AnimationError, CaseError, FileNotFoundError) as error:
+        click.echo(f"error: {error}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    click.echo(f"wrote {path}", err=True)
 
 
 @cli.command("info")

@@ -19,8 +19,10 @@ from typing import Any
 from throughflow.case import Case
 from throughflow.io.checkpoint import write_checkpoint
 
-# The tables a restarted run may change: they say how to run, not what (see RunSettings).
-RESTART_MAY_CHANGE = ("run",)
+# The tables a restarted run may change: they say how to run and what files to write, not
+# what is computed (see RunSettings, OutputSettings). [output] may change so that a run can
+# be continued with snapshots every output for an animation (throughflow animate).
+RESTART_MAY_CHANGE = ("run", "output")
 
 
 class RestartError(ValueError):
@@ -139,5 +141,5 @@ def check_same_case(case: Case, checkpointed: dict[str, Any], checkpoint: Path) 
         more = f" and {len(differing) - 5} more" if len(differing) > 5 else ""
         raise RestartError(
             f"{checkpoint} was written by a run of a different case: {shown}{more}. A restart "
-            f"continues the same case; only the [run] table may change. Restore those keys, "
-            f"or start a new run in another folder")
+            f"continues the same case; only the [run] and [output] tables may change. "
+            f"Restore those keys, or start a new run in another folder")

@@ -60,15 +60,19 @@ class RunWriter:
         self._write_case(case_tables)
         self.series = SeriesWriter(self.path / run_dir.SERIES_FILE, dim, zone_names, walls,
                                    keep_rows=resume["rows"] if resume else None)
-        self.pvd = PvdSeries(self.path / run_dir.PARAVIEW_DIR / run_dir.PVD_FILE) \
-            if paraview else None
-        if self.pvd is not None and resume:
+        # The series is kept even with paraview off, so a restart that turns paraview off
+        # and a later one that turns it on again (``[output]`` may change) list every VTU
+        # on disk, and none removed above.
+        self.pvd = PvdSeries(self.path / run_dir.PARAVIEW_DIR / run_dir.PVD_FILE)
+        if resume:
             self.pvd.entries = [(float(t), str(f)) for t, f in resume["pvd"]]
+            if paraview or self.pvd.path.exists():
+                self.pvd.write()
 
     def writer_state(self) -> dict[str, Any]:
         """What a checkpoint needs to continue these files (see ``resume``)."""
         return {"rows": self.series.rows, "snapshots": self._snapshot_count,
-                "pvd": list(self.pvd.entries) if self.pvd is not None else []}
+                "pvd": list(self.pvd.entries)}
 
     def _remove_stale_outputs(self, first_stale: int) -> None:
         # A folder reused from a longer run (or from after the checkpoint of a restarted one)
@@ -96,7 +100,7 @@ class RunWriter:
         if self.snapshots:
             write_snapshot(snapshot_path(self.path / run_dir.SNAPSHOT_DIR, index), arrays,
                            time, step, self.dim, attrs)
-        if self.pvd is not None:
+        if self.paraview:
             vtu = write_vtu(self.path / run_dir.PARAVIEW_DIR / f"snap_{index:05d}.vtu", arrays)
             self.pvd.add(time, vtu)
 

@@ -52,7 +52,9 @@ def draw_forces(ax: Axes, summary: dict[str, Any], label: str = "") -> None:
 def draw_speed(ax: Axes, arrays: dict[str, np.ndarray], u_inf: float, radius: float,
                window: tuple[float, float, float, float] = (-2.0, 6.0, -2.5, 2.5)) -> Any:
     """Filled contours of |u| / U from the fluid particles (a Delaunay triangulation with
-    the triangles inside the body and across large gaps masked)."""
+    the triangles inside the body and across large gaps masked: a triangle is a gap when
+    its longest edge is over half the radius and over 3x the median longest edge, so a
+    coarse lattice's own triangles are kept)."""
     from matplotlib.patches import Circle
     from matplotlib.tri import Triangulation
 
@@ -65,7 +67,8 @@ def draw_speed(ax: Axes, arrays: dict[str, np.ndarray], u_inf: float, radius: fl
     corners = x[tri.triangles]
     centre = corners.mean(axis=1)
     edge = np.max(np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2), axis=1)
-    tri.set_mask((np.hypot(centre[:, 0], centre[:, 1]) < radius) | (edge > 0.5 * radius))
+    gap = max(0.5 * radius, 3.0 * float(np.median(edge)))
+    tri.set_mask((np.hypot(centre[:, 0], centre[:, 1]) < radius) | (edge > gap))
     speed = np.hypot(v[:, 0], v[:, 1]) / u_inf
     contours = ax.tricontourf(tri, speed, levels=np.linspace(0.0, 1.5, 16), extend="max",
                               cmap="viridis")
