@@ -1,19 +1,24 @@
-"""Re = 100, 16 D graded: eq. 7's viscous operator against Morris's (beyond the paper;
-``physics.physical_viscosity.form``), for the widest-domain Cd target of issue 6.
+"""Re = 100, 16 D graded: the paper's settings against variants of its models (beyond the
+paper), for the widest-domain Cd target of issue 6.
 
-The eq. 7 run is the one in ``results.json`` (its stored Cl and Cd history,
-``cl_histories``); the Morris run is a run folder of ``cylinder_re100_graded_w16`` with
-``--set physics.physical_viscosity.form=morris`` and otherwise the same settings. For each
-averaging window (from ``--from`` to the end) the script prints Cd, the lift's St and
-amplitude for both, and for the Morris run the drag's parts (the mean of the outputs'
-instantaneous wall forces; the eq. 7 run's parts over t >= 40 are in the README).
-The 16 D and 32 D eq. 7 runs gave the same Cd (1.494, 1.495), so 16 D stands for the widest.
+The paper's run (eq. 7 viscosity, Monaghan's repulsion) is the one in ``results.json`` (its
+stored Cl and Cd history, ``cl_histories``). Each variant is a run folder of the 16 D graded
+geometry with some models changed by ``--set``: Morris's viscous operator
+(``physics.physical_viscosity.form = "morris"``) and particle shifting in place of the
+repulsion (``cases/cylinder_re100_graded_shifting.toml`` widened to 16 D). A variant is
+labelled by what its case file says, not by its folder name, and must have the paper run's
+``[setup]`` (the 16 D geometry, spacing and start) key for key. For each averaging window (from
+``--from`` to the end) the script prints Cd, the lift's St and amplitude of every run, and
+each variant's drag parts (the mean of the outputs' instantaneous wall forces; the paper
+run's parts over t >= 40 are in the README). The 16 D and 32 D paper runs gave the same Cd
+(1.494, 1.495), so 16 D stands for the widest.
 
 Usage (from the repository root)::
 
-    python validation/cylinder_re100/viscous_forms.py runs/re100m/cylinder_re100_graded_w16
+    python validation/cylinder_re100/w16_variants.py runs/re100m/cylinder_re100_graded_w16 \\
+        runs/re100s/shift_morris_w16 --from 40 50 60
 
-Writes ``viscous_forms.json`` and ``viscous_forms.png`` next to this file (or ``--out-dir``).
+Writes ``w16_variants.json`` and ``w16_variants.png`` next to this file (or ``--out-dir``).
 """
 
 from __future__ import annotations
@@ -26,14 +31,19 @@ from typing import Any
 import numpy as np
 from throughflow import plots
 from throughflow.analysis.shedding import shedding
+from throughflow.case import case_from_dict, load_case
 from throughflow.io.run_dir import load_run
 from throughflow.provenance import git_revision
 
 HERE = Path(__file__).resolve().parent
-CASE = "cylinder_re100_graded_w16"
+PAPER_CASE = "cylinder_re100_graded_w16"
+PAPER_LABEL = "eq. 7 + repulsion (paper)"
 UNCONFINED_CD = 1.34
 CD_TARGET = 0.05  # within 5% of 1.34 at the widest domain
 PARTS = ("pressure", "repulsion", "viscous", "artificial")
+SUMMARY_KEYS = ("strouhal", "cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous",
+                "cl_amplitude", "n_periods", "largest_hole_dx", "particles_inside_body",
+                "mass_budget_error", "t_end", "n_particles", "wall_seconds")
 
 
 def window_figures(history: np.ndarray, start: float) -> dict[str, Any]:
@@ -57,58 +67,86 @@ def drag_parts(run: Any, start: float) -> dict[str, float]:
             for part in PARTS}
 
 
+def variant_label(case: dict[str, Any]) -> str:
+    """What a run changed against the paper's models, read from its case file."""
+    physics = case.get("physics", {})
+    form = (physics.get("physical_viscosity") or {}).get("form", "eq7")
+    viscosity = "Morris" if form == "morris" else "eq. 7"
+    # case.json holds every model's section; one that is off is null.
+    stabilisers = [name for key, name in (("repulsion", "repulsion"),
+                                          ("particle_shifting", "shifting"))
+                   if physics.get(key) is not None]
+    return " + ".join([viscosity, *stabilisers])
+
+
+def load_variant(folder: Path, geometry: dict[str, Any]) -> tuple[str, Any, np.ndarray]:
+    """A finished run with the paper run's ``[setup]`` (``geometry``): its label, the run,
+    and its [t, cd, cl] history."""
+    run = load_run(folder)
+    if not run.summary:
+        raise SystemExit(f"{folder} has no summary.json: the run did not finish")
+    setup = case_from_dict(run.case).to_dict()["setup"]
+    differing = sorted(key for key in setup.keys() | geometry.keys()
+                       if setup.get(key) != geometry.get(key))
+    if differing:
+        sets = " ".join(f"--set setup.{key}={geometry.get(key)!r}" for key in differing)
+        raise SystemExit(f"{folder} has another [setup] than {PAPER_CASE}: rerun it with {sets}")
+    return variant_label(run.case), run, np.array(run.summary["cd_history"], dtype=float)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("morris_run", type=Path, help=f"a run folder of {CASE}, form = morris")
+    parser.add_argument("runs", type=Path, nargs="+", help="run folders of 16 D variants")
     parser.add_argument("--from", dest="starts", type=float, nargs="+", default=[40.0, 60.0],
                         help="averaging windows start here (D/U) and end at the run's end")
     parser.add_argument("--out-dir", type=Path, default=HERE)
     args = parser.parse_args()
 
     stored = json.loads((HERE / "results.json").read_text())
-    paper = np.array(stored["cl_histories"][CASE], dtype=float)
-    run = load_run(args.morris_run)
-    if not run.summary:
-        raise SystemExit(f"{args.morris_run} has no summary.json: the run did not finish")
-    form = run.case.get("physics", {}).get("physical_viscosity", {}).get("form")
-    if form != "morris":
-        raise SystemExit(f"{args.morris_run} ran with form = {form!r}, not 'morris'")
-    morris = np.array(run.summary["cd_history"], dtype=float)
+    paper = np.array(stored["cl_histories"][PAPER_CASE], dtype=float)
+    geometry = load_case(HERE.parents[1] / "cases" / f"{PAPER_CASE}.toml").to_dict()["setup"]
+    variants = [load_variant(folder, geometry) for folder in args.runs]
+    labels = [label for label, _, _ in variants]
+    if len(set(labels)) < len(labels) or PAPER_LABEL in labels:
+        raise SystemExit(f"two runs have the same models ({', '.join(labels)}): give each "
+                         "variant once")
+    histories = [(PAPER_LABEL, paper)] + [(label, history) for label, _, history in variants]
 
     windows = []
     for start in args.starts:
-        windows.append({"paper": window_figures(paper, start),
-                        "morris": window_figures(morris, start),
-                        "morris_parts": drag_parts(run, start)})
-    print(f"{'window':>12} {'form':>7} {'Cd':>7} {'vs 1.34':>8} {'St':>7} {'St cross':>8} "
-          f"{'periods':>7} {'Cl amp':>7}")
+        windows.append({
+            "runs": {label: window_figures(history, start) for label, history in histories},
+            "parts": {label: drag_parts(run, start) for label, run, _ in variants},
+        })
+    width = max(len(label) for label, _ in histories)
+    print(f"{'window':>12} {'models':>{width}} {'Cd':>7} {'vs 1.34':>8} {'St':>7} "
+          f"{'St cross':>8} {'periods':>7} {'Cl amp':>7}")
     for w in windows:
-        for form_name in ("paper", "morris"):
-            f = w[form_name]
-            print(f"{f['from']:5.0f}-{f['to']:<6.0f} {form_name:>7} {f['cd_mean']:7.3f} "
+        for label, f in w["runs"].items():
+            print(f"{f['from']:5.0f}-{f['to']:<6.0f} {label:>{width}} {f['cd_mean']:7.3f} "
                   f"{100 * f['cd_rel_error']:+7.1f}% {f['strouhal']:7.4f} "
                   f"{f['strouhal_crossings']:8.4f} {f['n_periods']:7d} {f['cl_amplitude']:7.3f}")
-        parts = " / ".join(f"{k} {v:.3f}" for k, v in w["morris_parts"].items())
-        print(f"{'':12} morris parts: {parts}")
+        for label, parts in w["parts"].items():
+            text = " / ".join(f"{k} {v:.3f}" for k, v in parts.items())
+            print(f"{'':12} {label} parts: {text}")
 
     out = {
-        "what": "Re = 100, 16 D graded, eq. 7 against Morris's viscous operator (issue 6, "
+        "what": "Re = 100, 16 D graded, the paper's models against variants (issue 6, "
                 "widest-domain Cd)",
         "unconfined_cd": UNCONFINED_CD, "cd_target_rel": CD_TARGET,
-        "morris_run": str(args.morris_run), "morris_wall_seconds": run.summary.get("wall_seconds"),
-        "morris_summary": {key: run.summary.get(key) for key in (
-            "strouhal", "cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous", "cl_amplitude",
-            "n_periods", "largest_hole_dx", "particles_inside_body", "mass_budget_error",
-            "t_end", "n_particles")},
+        "variants": {label: {"run": str(folder),
+                             "summary": {key: run.summary.get(key) for key in SUMMARY_KEYS}}
+                     for (label, run, _), folder in zip(variants, args.runs, strict=True)},
         "windows": windows,
-        "met": [abs(w["morris"]["cd_rel_error"]) <= CD_TARGET for w in windows],
+        "met": [{label: abs(f["cd_rel_error"]) <= CD_TARGET for label, f in w["runs"].items()}
+                for w in windows],
         "git": git_revision(HERE.parents[1]),
     }
     args.out_dir.mkdir(parents=True, exist_ok=True)
-    (args.out_dir / "viscous_forms.json").write_text(json.dumps(out, indent=2) + "\n")
+    (args.out_dir / "w16_variants.json").write_text(json.dumps(out, indent=2) + "\n")
 
     fig, axes = plots.new_figure(2, 1, width=9, height=6)
-    for history, label in ((paper, "eq. 7 (paper)"), (morris, "Morris")):
+    for label, history in histories:
         axes[0, 0].plot(history[:, 0], history[:, 2], lw=0.8, label=label)
         axes[1, 0].plot(history[:, 0], history[:, 1], lw=0.8, label=label)
     axes[1, 0].axhline(UNCONFINED_CD, color="k", ls="--", lw=0.8, label="unconfined 1.34")
@@ -119,8 +157,8 @@ def main() -> None:
     for ax in axes[:, 0]:
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("Re = 100, 16 D graded: the two viscous operators")
-    print("wrote", plots.save(fig, args.out_dir / "viscous_forms.png"))
+    fig.suptitle("Re = 100, 16 D graded: the paper's models and variants")
+    print("wrote", plots.save(fig, args.out_dir / "w16_variants.png"))
 
 
 if __name__ == "__main__":
