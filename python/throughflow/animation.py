@@ -20,7 +20,6 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import h5py
 import numpy as np
 
 from throughflow.io.run_dir import load_run
@@ -42,21 +41,15 @@ class AnimationError(ValueError):
 
 
 def _times(paths: Sequence[Path]) -> list[float]:
-    times = []
-    for path in paths:
-        with h5py.File(path, "r") as h5:
-            times.append(float(h5.attrs["time"]))
-    return times
+    return [load_snapshot(path, names=()).time for path in paths]
 
 
 def _read(path: Path, names: Sequence[str]) -> dict[str, np.ndarray]:
-    with h5py.File(path, "r") as h5:
-        return {name: h5[name][()] for name in names if name in h5}
+    return load_snapshot(path, names).arrays
 
 
 def _dimension(path: Path) -> int:
-    with h5py.File(path, "r") as h5:
-        return int(h5.attrs["dim"])
+    return load_snapshot(path, names=()).dim
 
 
 def _fluid_ranges(paths: Sequence[Path], names: Sequence[str]) -> dict[str, np.ndarray]:

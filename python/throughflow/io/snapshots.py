@@ -1,6 +1,7 @@
 """HDF5 snapshots: one file per output, ``snapshots/snap_NNNNN.h5``, every particle array as a
 dataset and ``time``, ``step``, ``dim`` as attributes."""
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -62,10 +63,13 @@ def write_snapshot(
     return path
 
 
-def load_snapshot(path: str | Path) -> Snapshot:
+def load_snapshot(path: str | Path, names: Sequence[str] | None = None) -> Snapshot:
+    """The snapshot in ``path``: every array, or only those in ``names`` that it holds
+    (``()`` reads the header alone: time, step, dim)."""
     path = Path(path)
     with h5py.File(path, "r") as h5:
-        arrays = {name: h5[name][()] for name in h5.keys()}
+        wanted = h5.keys() if names is None else [name for name in names if name in h5]
+        arrays = {name: h5[name][()] for name in wanted}
         attrs = {key: value.item() if isinstance(value, np.generic) else value
                  for key, value in h5.attrs.items()}
     return Snapshot(
