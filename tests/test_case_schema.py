@@ -89,6 +89,19 @@ def test_resolved_case_round_trips_through_json() -> None:
 
 # --- rejected cases ----------------------------------------------------------------------
 
+def test_a_run_folders_case_json_loads_back_with_its_overrides(tmp_path) -> None:
+    case = load_case(ROOT / "cases" / "sod.toml", ["time.end=0.1", "physics.repulsion.zeta=0.05"])
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(case.to_dict()))
+    assert load_case(path).to_dict() == case.to_dict()
+    path.write_text("[case]\nname = 'a TOML file named .json'\n")
+    with pytest.raises(CaseError, match="not valid JSON.*give the TOML"):
+        load_case(path)
+    path.write_text("[1, 2]")
+    with pytest.raises(CaseError, match="holds no tables"):
+        load_case(path)
+
+
 def test_unknown_key_suggests_the_close_match() -> None:
     error = rejected(minimal(physics={"alfa": 1.0}))
     assert error.keys == ["physics.alfa"]

@@ -6,6 +6,7 @@ limit stops a run with an error."""
 import filecmp
 import json
 import random
+import shlex
 import signal
 import subprocess
 import sys
@@ -20,14 +21,17 @@ from throughflow.io import checkpoint as ckpt
 from throughflow.io.paraview import read_pvd
 from throughflow.io.run_dir import load_run
 from throughflow.runner import physics_settings, run
+from throughflow.status import run_status
 
 ROOT = Path(__file__).resolve().parents[1]
 NOZZLE = ROOT / "cases" / "nozzle_subsonic.toml"
 CYLINDER = ROOT / "cases" / "cylinder_re40_nonreflecting.toml"
 # The whole subsonic nozzle (40 time units, about 2000 steps with births and removals at both
 # zones all along) takes about 2 s; a checkpoint every 2 time units.
+# progress_every_steps is a [time] key, which a restart must repeat: the folder's case.json
+# carries it, so a restart from the case file without it would be refused.
 NOZZLE_SET = ["output.plots=false", "output.snapshot_every=50", "run.checkpoint_interval=2.0",
-              "run.threads=2"]
+              "run.threads=2", "time.progress_every_steps=400"]
 
 
 def cli_run(*args: str, **kwargs) -> subprocess.Popen:
@@ -84,6 +88,9 @@ def test_sigkill_at_a_random_moment_then_restart_is_bitwise(reference_run, tmp_p
     folder = tmp_path / "killed"
     process = cli_run(str(NOZZLE), "--out", str(folder), *sets(NOZZLE_SET))
     wait_for_checkpoint(folder, process)
+    going = run_status(folder)
+    if process.poll() is None:  # still going after the status was read: it saw it so
+        assert going.state == "running" and going.restart_command is None
     time.sleep(random.Random(seed).uniform(0.0, 0.8))
     process.send_signal(signal.SIGKILL)
     process.communicate(timeout=60)
@@ -91,7 +98,16 @@ def test_sigkill_at_a_random_moment_then_restart_is_bitwise(reference_run, tmp_p
         pytest.skip("the run finished before the kill (a machine much faster than this one)")
     assert process.returncode == -signal.SIGKILL
     killed_at = ckpt.read_checkpoint(ckpt.newest_checkpoint(folder))[0]["step_count"]
-    restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET))
+    # progress.json still says running; status sees that the process is gone and gives
+    # the command that continues the run from the folder's own case (overrides included)
+    status = run_status(folder)
+    assert status.state == "stopped" and "killed outright" in status.detail
+    assert status.checkpoint_step == killed_at
+    command = shlex.split(status.restart_command)
+    assert command == ["throughflow", "run", str(folder / "case.json"), "--restart", str(folder)]
+    original = cli_run(str(NOZZLE), "--restart", str(folder))  # without the overrides
+    assert original.wait(timeout=60) == 2
+    restarted = cli_run(*command[2:])
     out, err = restarted.communicate(timeout=300)
     assert restarted.returncode == 0, err
     assert json.loads(out)["restarted_from_step"] == killed_at
@@ -113,7 +129,14 @@ def test_sigint_writes_a_checkpoint_and_exits_130(reference_run, tmp_path) -> No
     _, runner_state = ckpt.read_checkpoint(ckpt.newest_checkpoint(folder))
     before = runner_state["pass_seconds"]
     assert before["rates"] > 0
-    restarted = cli_run(str(NOZZLE), "--restart", str(folder), *sets(NOZZLE_SET),
+    # the printed command continues the run from the folder's resolved case, without
+    # repeating the --set overrides
+    printed = shlex.split(err.split("Continue with: ")[1].split(" (the case")[0])
+    assert printed[:2] == ["throughflow", "run"]
+    status = run_status(folder)
+    assert status.state == "stopped" and "SIGINT" in status.detail
+    assert shlex.split(status.restart_command) == printed
+    restarted = cli_run(*printed[2:],
                         "--threads", "1")  # [run] may change: the core is thread-deterministic
     out, err = restarted.communicate(timeout=300)
     assert restarted.returncode == 0, err
@@ -229,6 +252,8 @@ def test_the_particle_limit_stops_the_run_with_its_key(tmp_path) -> None:
     with pytest.raises(_core.SimulationError, match="above run.max_particles") as failure:
         run(limited, tmp_path / "limited", progress=False)
     assert failure.value.result.summary["failed"] is True
+    status = run_status(tmp_path / "limited")
+    assert status.state == "failed" and "run.max_particles" in status.detail
 
 
 def test_with_both_intervals_off_nothing_is_recorded(tmp_path) -> None:
@@ -268,6 +293,9 @@ def test_checkpoints_at_a_simulated_interval_keep_the_newest(tmp_path) -> None:
         runner_module.StopRequests = original
     kept = sorted(ckpt.checkpoint_dir(tmp_path / "run").glob("checkpoint_*.npz"))
     assert len(kept) == 3 and stop.value.checkpoint == kept[-1]
+    status = run_status(tmp_path / "run")
+    assert status.state == "stopped" and "SIGTERM" in status.detail
+    assert status.checkpoint_step == stop.value.step and status.restart_command
     core, runner_state = ckpt.read_checkpoint(kept[-1])
     assert core["step_count"] == stop.value.step and runner_state["next_output"] > 0
 

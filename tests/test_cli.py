@@ -101,15 +101,16 @@ def test_run_writes_every_output(tmp_path: Path) -> None:
     assert run.case["run"]["threads"] == 1  # --threads went through the schema
 
 
-def test_run_without_outputs_writes_only_summary_and_csv(tmp_path: Path) -> None:
+def test_run_without_outputs_writes_only_summary_csv_and_progress(tmp_path: Path) -> None:
     out = tmp_path / "bare"
     result = invoke("run", SOD, "--out", str(out), "--no-progress", *TINY_SOD,
                     "--set", "output.snapshots=false", "--set", "output.paraview=false",
                     "--set", "output.plots=false")
     assert result.exit_code == 0, result.output
     names = {p.name for p in out.iterdir()}
-    assert names - {"case.json", "case.toml"} == {"diagnostics.csv", "summary.json"}
-    assert len(names) == 3  # one copy of the resolved case
+    assert names - {"case.json", "case.toml"} == {"diagnostics.csv", "summary.json",
+                                                  "progress.json"}
+    assert len(names) == 4  # one copy of the resolved case
 
 
 def test_a_failing_simulation_exits_1_with_a_message(tmp_path: Path) -> None:

@@ -115,6 +115,21 @@ def test_csv_has_the_header_and_full_precision(tmp_path: Path) -> None:
     np.testing.assert_array_equal(columns["step"], [0, 7])
 
 
+def test_a_row_still_being_written_is_left_out(tmp_path: Path) -> None:
+    # a running run read by throughflow status, or one killed while writing a row
+    path = tmp_path / "diagnostics.csv"
+    with SeriesWriter(path, dim=2) as writer:
+        writer.write(diagnostics_row(diagnostics(2), 0.0, 1e-3, 0, 2))
+        writer.write(diagnostics_row(diagnostics(2), 0.1, 1e-3, 7, 2))
+    whole = path.read_text()
+    last = whole[whole.rindex("\n", 0, len(whole) - 1) + 1:]
+    path.write_text(whole + last[: len(last) // 2])  # half of a third row, no newline
+    np.testing.assert_array_equal(read_series(path)["step"], [0, 7])
+    header_only = tmp_path / "header.csv"
+    header_only.write_text(whole.split("\n")[0] + "\n0.2,1e-3")
+    assert all(len(column) == 0 for column in read_series(header_only).values())
+
+
 @pytest.mark.parametrize("dim, momentum", [(1, ["momentum_x"]),
                                            (3, ["momentum_x", "momentum_y", "momentum_z"])])
 def test_csv_momentum_columns_follow_the_dimension(dim: int, momentum: list[str]) -> None:

@@ -10,6 +10,7 @@ import throughflow
 from throughflow.case import Case, case_from_dict, load_case
 from throughflow.runner import RunResult, output_times
 from throughflow.setups import SETUPS, acoustic_wave, shear_wave, shock_tube
+from throughflow.status import run_status
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE_FILES = sorted((ROOT / "cases").glob("*.toml"))
@@ -180,6 +181,14 @@ def test_every_case_runs_for_a_short_time(path: Path, tmp_path: Path) -> None:
     assert all(seconds >= 0 for seconds in passes.values())
     # the passes are parts of the time spent inside the core
     assert sum(passes.values()) <= 1.01 * result.summary["solver_seconds"] + 1e-3
+    # throughflow status reads the folder back; the cylinder's figures so far come from the
+    # CSV's wall impulses as the summary's from the core's
+    status = run_status(tmp_path / path.stem)
+    assert status.state == "finished" and status.progress["step"] == result.summary["n_steps"]
+    if path.stem.startswith("cylinder"):
+        assert status.figures["cd_mean"] == pytest.approx(result.summary["cd_mean"], rel=1e-12)
+        assert status.figures["cd_viscous"] == pytest.approx(result.summary["cd_viscous"],
+                                                             rel=1e-12)
 
 
 def test_run_without_a_folder_returns_the_result_only() -> None:

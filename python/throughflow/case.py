@@ -5,6 +5,7 @@ key and says the fix; nothing invalid reaches the solver.
 """
 
 import functools
+import json
 import math
 import operator
 import tomllib
@@ -244,7 +245,9 @@ def case_from_dict(
 
 
 def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
-    """Read and validate a case file; raises :class:`CaseError` with the fix."""
+    """Read and validate a case file; raises :class:`CaseError` with the fix. A ``.json``
+    file is a run folder's resolved case (``case.json``, overrides included), which
+    ``throughflow run DIR/case.json --restart DIR`` continues without repeating them."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -256,6 +259,17 @@ def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
         raise CaseError([Problem("<file>", f"is not UTF-8 text (byte {byte:#04x} at offset "
                                            f"{error.start}): save the file as UTF-8, as TOML "
                                            f"requires")], str(path)) from None
+    if path.suffix == ".json":
+        try:
+            data = json.loads(text)
+        except ValueError as error:
+            raise CaseError([Problem("<file>", f"is not valid JSON ({error}): a .json case is "
+                                               f"the case.json a run writes; give the TOML "
+                                               f"case file instead")], str(path)) from None
+        if not isinstance(data, dict):
+            raise CaseError([Problem("<file>", "holds no tables: a .json case is the "
+                                               "case.json a run writes")], str(path))
+        return case_from_dict(data, overrides, source=str(path))
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

@@ -1,4 +1,4 @@
-"""The ``throughflow`` command: ``run``, ``validate``, ``animate`` and ``info``.
+"""The ``throughflow`` command: ``run``, ``validate``, ``status``, ``animate`` and ``info``.
 
 Exit codes: 0 success, 1 the simulation failed (or the core is not built), 2 bad input (case
 file, ``--set`` override or command line), 130 interrupted. Bad input is reported as the
@@ -104,6 +104,7 @@ def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
         click.echo(f"error: the solver extension throughflow._core is not built ({error}); "
                    "build it with `pip install -e .`", err=True)
         sys.exit(EXIT_FAILED)
+    from throughflow.io.run_dir import restart_command
     from throughflow.run_control import RestartError, RunInterrupted
     from throughflow.runner import run
 
@@ -123,7 +124,8 @@ def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
                        f"run.checkpoint_interval are both inf)", err=True)
         else:
             click.echo(f"{where}; checkpoint written to {stop.checkpoint}. Continue with: "
-                       f"throughflow run {case_file} --restart {out_dir}", err=True)
+                       f"{restart_command(out_dir)} "
+                       f"(the case as run, --set overrides included)", err=True)
         sys.exit(EXIT_INTERRUPTED)
     except KeyboardInterrupt:
         click.echo(f"interrupted; the files written so far in {out_dir} are complete", err=True)
@@ -183,6 +185,30 @@ def animate_command(run_dir: Path, out: Path | None, fps: float, start: float,
         click.echo(f"error: {error}", err=True)
         sys.exit(EXIT_BAD_INPUT)
     click.echo(f"wrote {path}", err=True)
+
+
+@cli.command("status")
+@click.argument("run_dir", metavar="RUN", type=click.Path(path_type=Path))
+@click.option("--from", "start", type=float, default=None,
+              help="Where the figures so far begin, in the set-up's time unit (D/U for "
+                   "the cylinder; default: its averaging window, setup.average_from).")
+@click.option("--json", "as_json", is_flag=True, help="Print the status as JSON.")
+def status_command(run_dir: Path, start: float | None, as_json: bool) -> None:
+    """Where the run in RUN stands: its state, time, time left, newest checkpoint and the
+    command that continues it, and the figures so far. For runs going on in the
+    background or stopped."""
+    from throughflow.status import StatusError, run_status, status_lines
+
+    try:
+        status = run_status(run_dir, start)
+    except (StatusError, CaseError) as error:
+        click.echo(f"error: {error}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    if as_json:
+        click.echo(json.dumps(status.to_json(), indent=2))
+        return
+    for line in status_lines(status):
+        click.echo(line)
 
 
 @cli.command("info")

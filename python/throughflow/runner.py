@@ -33,6 +33,7 @@ from throughflow.io.checkpoint import (
     remove_checkpoints,
     write_record,
 )
+from throughflow.io.progress import ProgressFile
 from throughflow.io.run_writer import RunWriter
 from throughflow.io.series import diagnostics_row
 from throughflow.run_control import (
@@ -230,6 +231,13 @@ def run(
     if restart and out_dir is None:
         raise RestartError("a restart continues a run folder: give out_dir")
     resume = _restored(Path(out_dir), case) if restart else None  # type: ignore[arg-type]
+    progress_file = None
+    if out_dir is not None:  # written at once: status then sees a run setting up
+        progress_file = ProgressFile(out_dir, case.case.name, case.time.end,
+                                     resume[1].get("wall_seconds", 0.0) if resume else 0.0,
+                                     clock_start=started)
+        progress_file.update(resume[0]["time"] if resume else 0.0,
+                             resume[0]["step_count"] if resume else 0, 0, 0.0, "starting")
     setup = case.setup_spec
     dim = case.case.dimension
     initial = setup.make_initial(case)
@@ -336,6 +344,14 @@ def run(
             add_to_result(*record_of)
         result.final = sim.arrays()
     bar = _Progress(case, progress)
+
+    def report(state: str, error: str | None = None) -> None:
+        if progress_file is not None:
+            progress_file.update(sim.time, sim.step_count, sim.n_particles, sim.dt, state,
+                                 error)
+
+    report("running")
+    state_after_loop, stop_error = "stopped", None  # unless the loop ends or the core fails
     failure: Exception | None = None
     try:
         with StopRequests() as stop:
@@ -354,6 +370,7 @@ def run(
                         clock["solver_seconds"] += wallclock.perf_counter() - tick
                     clock["particle_steps"] += taken * n_particles
                     bar.update(sim)
+                    report("running")
                     if stop.signal_name is not None:
                         path = checkpoint(index) if checkpoints.enabled else None
                         raise RunInterrupted(stop.signal_name, path, sim.time, sim.step_count)
@@ -364,6 +381,7 @@ def run(
                 record(index)
                 if index < len(times) and checkpoints.due(sim.time):
                     checkpoint(index + 1)
+        state_after_loop = "summarising"
     except _core.SimulationError as error:
         failure = error
         result.error, result.failure_time = str(error), sim.time
@@ -372,51 +390,63 @@ def run(
             writer.write_snapshot(result.final, result.time, last["step"], snapshot_attrs)
         if writer is not None:
             write_failure(writer.path, sim.arrays(), getattr(error, "particles", []))
+        state_after_loop = "summarising"
+    except BaseException as error:  # a signal (RunInterrupted), Ctrl-C, a bug
+        stop_error = f"{type(error).__name__}: {error}"
+        raise
     finally:
         bar.close()
-        if writer is not None:
-            writer.close()
-    wall_seconds = clock["earlier_wall_seconds"] + wallclock.perf_counter() - started
-    solver_seconds = clock["solver_seconds"]
-    particle_steps = clock["particle_steps"]
-
+        try:
+            report(state_after_loop, stop_error)
+        finally:
+            if writer is not None:
+                writer.close()
     try:
-        figures = setup.summarize(result)
-    except Exception as error:
-        if failure is None:
-            raise
-        # A summary of a run cut short must not hide why it was cut short.
-        figures = {"summarize_error": f"{type(error).__name__}: {error}"}
-    result.summary = {
-        "case": case.case.name,
-        "setup": case.setup.kind,
-        **figures,
-        "failed": failure is not None,
-        **({"error": result.error, "failure_time": result.failure_time}
-           if failure is not None else {}),
-        "t_end": result.time,
-        "n_particles": sim.n_particles,
-        "n_steps": sim.step_count,
-        "wall_seconds": wall_seconds,
-        "solver_seconds": solver_seconds,
-        "particle_steps_per_second": particle_steps / solver_seconds if solver_seconds else 0.0,
-        "pass_seconds": pass_seconds(),
-        "threads": sim.threads,
-        **({"restarted_from_step": resume[0]["step_count"]} if resume is not None else {}),
-        "version": throughflow.__version__,
-        "core_version": _core.version(),
-    }
-    if writer is not None:
-        if case.output.plots:
-            try:
-                result.plots = setup.plot(result, result.out_dir / run_dir.PLOT_DIR)
-            except Exception as error:
-                if failure is None:
-                    raise
-                result.summary["plot_error"] = f"{type(error).__name__}: {error}"
-        writer.write_summary(result.summary)
-        if failure is None:
-            remove_checkpoints(writer.path)  # finished: nothing left to continue
+        wall_seconds = clock["earlier_wall_seconds"] + wallclock.perf_counter() - started
+        solver_seconds = clock["solver_seconds"]
+        particle_steps = clock["particle_steps"]
+
+        try:
+            figures = setup.summarize(result)
+        except Exception as error:
+            if failure is None:
+                raise
+            # A summary of a run cut short must not hide why it was cut short.
+            figures = {"summarize_error": f"{type(error).__name__}: {error}"}
+        result.summary = {
+            "case": case.case.name,
+            "setup": case.setup.kind,
+            **figures,
+            "failed": failure is not None,
+            **({"error": result.error, "failure_time": result.failure_time}
+               if failure is not None else {}),
+            "t_end": result.time,
+            "n_particles": sim.n_particles,
+            "n_steps": sim.step_count,
+            "wall_seconds": wall_seconds,
+            "solver_seconds": solver_seconds,
+            "particle_steps_per_second": particle_steps / solver_seconds if solver_seconds else 0.0,
+            "pass_seconds": pass_seconds(),
+            "threads": sim.threads,
+            **({"restarted_from_step": resume[0]["step_count"]} if resume is not None else {}),
+            "version": throughflow.__version__,
+            "core_version": _core.version(),
+        }
+        if writer is not None:
+            if case.output.plots:
+                try:
+                    result.plots = setup.plot(result, result.out_dir / run_dir.PLOT_DIR)
+                except Exception as error:
+                    if failure is None:
+                        raise
+                    result.summary["plot_error"] = f"{type(error).__name__}: {error}"
+            writer.write_summary(result.summary)
+            if failure is None:
+                remove_checkpoints(writer.path)  # finished: nothing left to continue
+            report("failed" if failure is not None else "finished")
+    except BaseException as error:  # the summary or the plots broke, or Ctrl-C there
+        report("stopped", f"{type(error).__name__} after the stepping: {error}")
+        raise
     if failure is not None and raise_on_failure:
         failure.result = result  # type: ignore[attr-defined]
         raise failure

@@ -4,6 +4,7 @@
 
     DIR/case.json (or case.toml)    the resolved case
     DIR/summary.json                the case's figures + run statistics
+    DIR/progress.json               where the run stands (``throughflow status DIR``)
     DIR/diagnostics.csv             global sums per output time
     DIR/snapshots/snap_NNNNN.h5     particle arrays per snapshot
     DIR/paraview/snap_NNNNN.vtu     the same for ParaView, listed in DIR/paraview/particles.pvd
@@ -11,6 +12,7 @@
 """
 
 import json
+import shlex
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +25,7 @@ from throughflow.io.snapshots import Snapshot, list_snapshots, load_snapshot
 
 SUMMARY_FILE = "summary.json"
 SERIES_FILE = "diagnostics.csv"
+PROGRESS_FILE = "progress.json"
 CASE_JSON_FILE = "case.json"
 CASE_TOML_FILE = "case.toml"
 SNAPSHOT_DIR = "snapshots"
@@ -68,3 +71,16 @@ def load_run(path: str | Path) -> RunDir:
         diagnostics=read_series(series_path) if series_path.exists() else {},
         snapshots=list_snapshots(path / SNAPSHOT_DIR),
     )
+
+
+def resolved_case_file(path: str | Path) -> Path:
+    """The run folder's resolved case (case.toml, else case.json; overrides included):
+    ``throughflow run <it> --restart DIR`` continues the run without repeating them."""
+    toml = Path(path) / CASE_TOML_FILE
+    return toml if toml.exists() else Path(path) / CASE_JSON_FILE
+
+
+def restart_command(path: str | Path) -> str:
+    """The shell command that continues the run in ``path`` from its newest checkpoint."""
+    return shlex.join(["throughflow", "run", str(resolved_case_file(path)), "--restart",
+                       str(path)])

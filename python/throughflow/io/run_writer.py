@@ -84,11 +84,15 @@ class RunWriter:
         (self.path / run_dir.SUMMARY_FILE).unlink(missing_ok=True)
 
     def _write_case(self, tables: dict[str, Any]) -> None:
+        # One copy: a folder reused under another environment must not keep a stale case in
+        # the other format, which load_run and the restart command would read first.
         if tomli_w is not None:
             with atomic_path(self.path / run_dir.CASE_TOML_FILE) as temporary:
                 temporary.write_text(tomli_w.dumps(_without_none(tables)), encoding="utf-8")
+            (self.path / run_dir.CASE_JSON_FILE).unlink(missing_ok=True)
         else:
             write_json(self.path / run_dir.CASE_JSON_FILE, tables)
+            (self.path / run_dir.CASE_TOML_FILE).unlink(missing_ok=True)
 
     def write_row(self, row: dict[str, float]) -> None:
         self.series.write(row)

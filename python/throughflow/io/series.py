@@ -1,6 +1,7 @@
 """The CSV of global diagnostics, one row per output time."""
 
 import csv
+import io
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -16,12 +17,15 @@ AXES = "xyz"
 ZONE_FIELDS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone")
 
-# With walls: the force the fluid exerts on all wall particles, "wall_force_<part>_<axis>".
+# With walls: the force the fluid exerts on all wall particles at the output time,
+# "wall_force_<part>_<axis>", and that force integrated over every step since the start,
+# "wall_impulse_<part>_<axis>" (differences over an interval give its mean force exactly).
 WALL_FORCE_PARTS = ("pressure", "repulsion", "viscous", "artificial")
 
 
 def wall_force_columns(dim: int) -> list[str]:
-    return [f"wall_force_{part}_{axis}" for part in WALL_FORCE_PARTS for axis in AXES[:dim]]
+    return [f"wall_{kind}_{part}_{axis}" for kind in ("force", "impulse")
+            for part in WALL_FORCE_PARTS for axis in AXES[:dim]]
 
 
 def diagnostics_columns(dim: int, zone_names: tuple[str, ...] = (),
@@ -57,10 +61,14 @@ def diagnostics_row(
             for field in ZONE_FIELDS:
                 row[f"{zone['name']}.{field}"] = zone[field]
     if walls:
-        force = diagnostics["wall_force"]
+        force, impulse = diagnostics["wall_force"], diagnostics["wall_impulse"]
         for part in WALL_FORCE_PARTS:
             for i, axis in enumerate(AXES[:dim]):
                 row[f"wall_force_{part}_{axis}"] = force[part][i]
+        for part in WALL_FORCE_PARTS:
+            for i, axis in enumerate(AXES[:dim]):
+                # a checkpoint from before repulsion had a part of its own holds none
+                row[f"wall_impulse_{part}_{axis}"] = impulse.get(part, [0.0] * dim)[i]
     return row
 
 
@@ -114,11 +122,14 @@ class SeriesWriter:
 
 
 def read_series(path: str | Path) -> dict[str, np.ndarray]:
-    """Column name -> float array."""
-    with Path(path).open(newline="", encoding="utf-8") as file:
-        rows = list(csv.DictReader(file))
+    """Column name -> float array. A last line without its newline is a row still being
+    written (a running run read by ``throughflow status``, or one killed mid-write): it is
+    left out."""
+    text = Path(path).read_text(encoding="utf-8")
+    if not text.endswith("\n"):
+        text = text[:text.rfind("\n") + 1]
+    rows = list(csv.DictReader(io.StringIO(text, newline="")))
     if not rows:
-        with Path(path).open(newline="", encoding="utf-8") as file:
-            header = next(csv.reader(file), [])
+        header = next(csv.reader(io.StringIO(text, newline="")), [])
         return {name: np.array([], dtype=np.float64) for name in header}
     return {name: np.array([float(row[name]) for row in rows]) for name in rows[0]}

@@ -95,6 +95,11 @@ def _no_perturbations(case: Case) -> list[Perturbation]:
     return []
 
 
+def _no_figures_so_far(case: Case, diagnostics: dict[str, FloatArray],
+                       start: float | None) -> dict[str, Any]:
+    return {}
+
+
 @dataclass(frozen=True)
 class Setup:
     """One entry of the set-up registry."""
@@ -108,6 +113,10 @@ class Setup:
     snapshot_fields: tuple[str, ...] = ()  # arrays summarize needs at every output time
     # velocity changes during the run, applied by the runner at their times (t > 0)
     perturbations: Callable[[Case], list[Perturbation]] = _no_perturbations
+    # the set-up's main figures estimated from the diagnostics.csv columns written so far
+    # (``throughflow status``), over t >= start (None: the set-up's own window)
+    figures_so_far: Callable[[Case, dict[str, FloatArray], float | None],
+                             dict[str, Any]] = _no_figures_so_far
 
 
 @functools.cache

@@ -381,6 +381,12 @@ def _summarize(result: Any) -> dict[str, Any]:
     return summarize(result)
 
 
+def _figures_so_far(case: Any, diagnostics: Any, start: float | None) -> dict[str, Any]:
+    from throughflow.setups.cylinder_measures import figures_so_far
+
+    return figures_so_far(case, diagnostics, start)
+
+
 def _plot(result: Any, plot_dir: Any) -> list[Any]:
     from throughflow.setups.cylinder_plots import plot
 
@@ -401,4 +407,5 @@ SETUP = Setup(
     check=check,
     snapshot_fields=SNAPSHOT_FIELDS,
     perturbations=perturbations,
+    figures_so_far=_figures_so_far,
 )

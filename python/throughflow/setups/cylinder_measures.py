@@ -205,6 +205,52 @@ def shedding_figures(history: dict[str, np.ndarray], start: float) -> dict[str, 
     return out
 
 
+def figures_so_far(case: Any, diagnostics: dict[str, np.ndarray],
+                   start: float | None) -> dict[str, Any]:
+    """Cd (and its parts), Cl and the shedding over the outputs written so far with
+    t >= ``start`` (D/U; None: the case's ``average_from``), for ``throughflow status``.
+
+    From the wall impulse columns of diagnostics.csv, as the summary's: Cd over the window
+    counts every step, and the lift history is the interval means between outputs. A run
+    of an older version wrote only the force at each output, whose means are used then (the
+    lift's zero crossings are then noisy, so its St is the spectral peak only)."""
+    if not diagnostics or "wall_force_pressure_x" not in diagnostics:
+        return {}
+    params: CylinderParams = case.setup
+    ref = reference_state(case)
+    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * params.diameter
+    unit = time_unit(case)
+    t = np.asarray(diagnostics["t"], dtype=float)
+    start = params.average_from if start is None else start
+    k0 = int(np.searchsorted(t / unit, start - 1e-9))
+    if k0 >= len(t) - 1:
+        return {"from": start, "outputs": 0}
+    parts = [part for part in FORCE_PARTS if f"wall_force_{part}_x" in diagnostics]
+    out: dict[str, Any] = {"from": start, "to": float(t[-1] / unit), "outputs": len(t) - k0}
+    if all(f"wall_impulse_{part}_x" in diagnostics for part in parts):
+        impulse = {part: np.column_stack([diagnostics[f"wall_impulse_{part}_{axis}"][k0:]
+                                          for axis in "xy"]) for part in parts}
+        span = t[-1] - t[k0]
+        means = {part: (j[-1] - j[0]) / span / scale for part, j in impulse.items()}
+        dt = np.diff(t[k0:])
+        lift = sum(np.diff(j[:, 1]) for j in impulse.values()) / dt / scale
+        out["estimate"] = "the wall impulse over every step, as the summary's"
+        history = {"t": t[k0 + 1:] / unit, "cl": lift}
+    else:
+        force = {part: np.column_stack([diagnostics[f"wall_force_{part}_{axis}"][k0:]
+                                        for axis in "xy"]) / scale for part in parts}
+        means = {part: f.mean(axis=0) for part, f in force.items()}
+        out["estimate"] = "means of the wall force at the outputs (an older run's CSV)"
+        history = {"t": t[k0:] / unit, "cl": sum(f[:, 1] for f in force.values())}
+    out["cd_mean"] = float(sum(m[0] for m in means.values()))
+    out.update({f"cd_{part}": float(m[0]) for part, m in means.items()})
+    out["cl_mean"] = float(sum(m[1] for m in means.values()))
+    out.update(shedding_figures(history, start))
+    if out["estimate"].startswith("means"):
+        out.pop("strouhal_crossings", None)
+    return out
+
+
 def wake_hole(result: RunResult) -> float | None:
     """The largest empty circle (radius in dx near the body) of the last snapshot, over the
     band at the fine spacing (the whole width without grading) from the inflow face to the
