@@ -19,7 +19,7 @@ from throughflow import _core
 from throughflow.case import load_case
 from throughflow.io import checkpoint as ckpt
 from throughflow.io.paraview import read_pvd
-from throughflow.io.run_dir import load_run
+from throughflow.io.run_dir import load_run, resolved_case_file
 from throughflow.runner import physics_settings, run
 from throughflow.status import run_status
 
@@ -104,7 +104,8 @@ def test_sigkill_at_a_random_moment_then_restart_is_bitwise(reference_run, tmp_p
     assert status.state == "stopped" and "killed outright" in status.detail
     assert status.checkpoint_step == killed_at
     command = shlex.split(status.restart_command)
-    assert command == ["throughflow", "run", str(folder / "case.json"), "--restart", str(folder)]
+    assert command == ["throughflow", "run", str(resolved_case_file(folder)), "--restart",
+                       str(folder)]
     original = cli_run(str(NOZZLE), "--restart", str(folder))  # without the overrides
     assert original.wait(timeout=60) == 2
     restarted = cli_run(*command[2:])
