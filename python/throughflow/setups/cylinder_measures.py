@@ -65,18 +65,39 @@ def _impulse(row: dict[str, Any], part: str) -> list[float]:
     return row["wall_impulse"].get(part, [0.0, 0.0])
 
 
-def force_history(result: RunResult) -> dict[str, np.ndarray]:
+def _force_scale(case: Any) -> float:
+    """0.5 rho U^2 D of the inlet state: force per unit length -> coefficient."""
+    ref = reference_state(case)
+    return 0.5 * ref["rho"] * ref["u"] ** 2 * case.setup.diameter
+
+
+Impulses = tuple[np.ndarray, dict[str, np.ndarray]]  # output times, part -> (n, 2) impulse
+
+
+def result_impulses(result: RunResult) -> Impulses:
+    """The output times and the wall impulse by part, from the core's diagnostics."""
+    t = np.array([row["t"] for row in result.diagnostics])
+    rows = result.core_diagnostics
+    return t, {part: np.array([_impulse(row, part) for row in rows]).reshape(-1, 2)
+               for part in FORCE_PARTS}
+
+
+def csv_impulses(diagnostics: dict[str, np.ndarray]) -> Impulses | None:
+    """The same from diagnostics.csv's ``wall_impulse_*`` columns (None in a CSV of an
+    older version, which has none)."""
+    if not all(f"wall_impulse_{part}_x" in diagnostics for part in FORCE_PARTS):
+        return None
+    return np.asarray(diagnostics["t"], dtype=float), {
+        part: np.column_stack([diagnostics[f"wall_impulse_{part}_{axis}"] for axis in "xy"])
+        for part in FORCE_PARTS}
+
+
+def interval_means(case: Any, impulses: Impulses) -> dict[str, np.ndarray]:
     """Interval-mean force coefficients between consecutive outputs: ``t`` (the interval
     ends, in D/U), ``cd``, ``cl``, ``cd_pressure``, ``cd_repulsion``, ``cd_viscous``,
     ``cd_artificial``."""
-    case = result.case
-    ref = reference_state(case)
-    params: CylinderParams = case.setup
-    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * params.diameter
-    rows = result.core_diagnostics
-    t = np.array([row["t"] for row in result.diagnostics])
-    impulse = {part: np.array([_impulse(row, part) for row in rows]).reshape(-1, 2)
-               for part in FORCE_PARTS}
+    t, impulse = impulses
+    scale = _force_scale(case)
     dt = np.diff(t)
     ok = dt > 0
     out: dict[str, np.ndarray] = {"t": t[1:][ok] / time_unit(case)}
@@ -88,26 +109,32 @@ def force_history(result: RunResult) -> dict[str, np.ndarray]:
     return out
 
 
-def window_mean(result: RunResult, start: float) -> dict[str, float]:
+def window_means(case: Any, impulses: Impulses, start: float) -> dict[str, float]:
     """Time means of the force coefficients over [start, end] (start in D/U), every step
-    counted (impulse difference over the time)."""
-    case = result.case
-    ref = reference_state(case)
-    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * case.setup.diameter
-    t = np.array([row["t"] for row in result.diagnostics]) / time_unit(case)
+    counted (impulse difference over the time); {} before the window has an interval."""
+    times, impulse = impulses
+    scale = _force_scale(case)
+    t = times / time_unit(case)
     k0 = int(np.searchsorted(t, start - 1e-9))
     if k0 >= len(t) - 1:
         return {}
     span = (t[-1] - t[k0]) * time_unit(case)
-    rows = result.core_diagnostics
-    means = {part: (np.array(_impulse(rows[-1], part))
-                    - np.array(_impulse(rows[k0], part))) / span / scale
-             for part in FORCE_PARTS}
+    means = {part: (j[-1] - j[k0]) / span / scale for part, j in impulse.items()}
     total = sum(means[part] for part in FORCE_PARTS)
     return {"cd_mean": float(total[0]), "cl_mean": float(total[1]),
             "cd_pressure": float(means["pressure"][0]),
             "cd_repulsion": float(means["repulsion"][0]), "cd_viscous": float(means["viscous"][0]),
             "cd_artificial": float(means["artificial"][0])}
+
+
+def force_history(result: RunResult) -> dict[str, np.ndarray]:
+    """``interval_means`` of a run's result."""
+    return interval_means(result.case, result_impulses(result))
+
+
+def window_mean(result: RunResult, start: float) -> dict[str, float]:
+    """``window_means`` of a run's result."""
+    return window_means(result.case, result_impulses(result), start)
 
 
 def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
@@ -210,44 +237,39 @@ def figures_so_far(case: Any, diagnostics: dict[str, np.ndarray],
     """Cd (and its parts), Cl and the shedding over the outputs written so far with
     t >= ``start`` (D/U; None: the case's ``average_from``), for ``throughflow status``.
 
-    From the wall impulse columns of diagnostics.csv, as the summary's: Cd over the window
-    counts every step, and the lift history is the interval means between outputs. A run
-    of an older version wrote only the force at each output, whose means are used then (the
-    lift's zero crossings are then noisy, so its St is the spectral peak only)."""
+    From the wall impulse columns of diagnostics.csv, through the summary's own
+    ``window_means`` and ``interval_means``. A run of an older version wrote only the force
+    at each output, whose means are used then (the lift's zero crossings are then noisy, so
+    its St is the spectral peak only)."""
     if not diagnostics or "wall_force_pressure_x" not in diagnostics:
         return {}
     params: CylinderParams = case.setup
-    ref = reference_state(case)
-    scale = 0.5 * ref["rho"] * ref["u"] ** 2 * params.diameter
     unit = time_unit(case)
     t = np.asarray(diagnostics["t"], dtype=float)
     start = params.average_from if start is None else start
     k0 = int(np.searchsorted(t / unit, start - 1e-9))
     if k0 >= len(t) - 1:
         return {"from": start, "outputs": 0}
-    parts = [part for part in FORCE_PARTS if f"wall_force_{part}_x" in diagnostics]
     out: dict[str, Any] = {"from": start, "to": float(t[-1] / unit), "outputs": len(t) - k0}
-    if all(f"wall_impulse_{part}_x" in diagnostics for part in parts):
-        impulse = {part: np.column_stack([diagnostics[f"wall_impulse_{part}_{axis}"][k0:]
-                                          for axis in "xy"]) for part in parts}
-        span = t[-1] - t[k0]
-        means = {part: (j[-1] - j[0]) / span / scale for part, j in impulse.items()}
-        dt = np.diff(t[k0:])
-        lift = sum(np.diff(j[:, 1]) for j in impulse.values()) / dt / scale
+    impulses = csv_impulses(diagnostics)
+    if impulses is not None:
         out["estimate"] = "the wall impulse over every step, as the summary's"
-        history = {"t": t[k0 + 1:] / unit, "cl": lift}
-    else:
-        force = {part: np.column_stack([diagnostics[f"wall_force_{part}_{axis}"][k0:]
-                                        for axis in "xy"]) / scale for part in parts}
-        means = {part: f.mean(axis=0) for part, f in force.items()}
-        out["estimate"] = "means of the wall force at the outputs (an older run's CSV)"
-        history = {"t": t[k0:] / unit, "cl": sum(f[:, 1] for f in force.values())}
-    out["cd_mean"] = float(sum(m[0] for m in means.values()))
-    out.update({f"cd_{part}": float(m[0]) for part, m in means.items()})
-    out["cl_mean"] = float(sum(m[1] for m in means.values()))
+        means = window_means(case, impulses, start)
+        out.update(cd_mean=means.pop("cd_mean"), **means)
+        out.update(shedding_figures(interval_means(case, impulses), start))
+        return out
+    scale = _force_scale(case)
+    parts = [part for part in FORCE_PARTS if f"wall_force_{part}_x" in diagnostics]
+    force = {part: np.column_stack([diagnostics[f"wall_force_{part}_{axis}"][k0:]
+                                    for axis in "xy"]) / scale for part in parts}
+    mean = {part: f.mean(axis=0) for part, f in force.items()}
+    out["estimate"] = "means of the wall force at the outputs (an older run's CSV)"
+    out["cd_mean"] = float(sum(m[0] for m in mean.values()))
+    out.update({f"cd_{part}": float(m[0]) for part, m in mean.items()})
+    out["cl_mean"] = float(sum(m[1] for m in mean.values()))
+    history = {"t": t[k0:] / unit, "cl": sum(f[:, 1] for f in force.values())}
     out.update(shedding_figures(history, start))
-    if out["estimate"].startswith("means"):
-        out.pop("strouhal_crossings", None)
+    out.pop("strouhal_crossings", None)
     return out
 
 
