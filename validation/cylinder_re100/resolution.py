@@ -57,32 +57,57 @@ PARTS = ("pressure", "repulsion", "viscous", "artificial")
 FIGURES = ("cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous", "strouhal", "cl_amplitude")
 
 
-def comparable(tables: dict[str, Any]) -> dict[str, Any]:
-    """A case's tables less what a refinement or an analysis may change: [run], [output],
-    the name and description, the end time, and the refined and analysis [setup] keys."""
+def comparable(tables: dict[str, Any], free_setup_keys: tuple[str, ...]) -> dict[str, Any]:
+    """A case's tables less what a study or an analysis may change: [run], [output], the
+    name and description, the end time, and the study's free [setup] keys."""
     out = {name: dict(table) for name, table in tables.items()
            if name not in ("run", "output") and isinstance(table, dict)}
     for name, key in (("case", "name"), ("case", "description"), ("time", "end")):
         out.get(name, {}).pop(key, None)
-    for key in REFINED_KEYS + ANALYSIS_KEYS:
+    for key in free_setup_keys:
         out.get("setup", {}).pop(key, None)
     return out
 
 
-def check_refinement(folder: Path, run: Any, case: dict[str, Any]) -> None:
-    """Refuse a run that is not the case file refined as a whole, with the fix."""
+def case_fixes(run: Any, case: dict[str, Any], free_setup_keys: tuple[str, ...]) -> list[str]:
+    """The ``--set`` options that would make ``run`` the case file outside the free keys."""
+    ours = comparable(case_from_dict(run.case).to_dict(), free_setup_keys)
+    theirs = comparable(case, free_setup_keys)
+    return [f"--set {name}.{key}={toml_literal(theirs[name][key])}"
+            if theirs.get(name, {}).get(key) is not None else f"(no {name}.{key})"
+            for name in sorted(theirs.keys() | ours.keys())
+            for key in sorted(theirs.get(name, {}).keys() | ours.get(name, {}).keys())
+            if ours.get(name, {}).get(key) != theirs.get(name, {}).get(key)]
+
+
+def load_finished(folder: Path) -> Any:
+    """The run in ``folder``; refused unless it finished."""
+    run = load_run(folder)
+    if not run.summary:
+        raise SystemExit(f"{folder} has no summary.json: the run did not finish")
     if run.summary.get("failed"):
         raise SystemExit(f"{folder} failed at t = {run.summary.get('failure_time')}: "
                          "give finished runs only")
-    mine = case_from_dict(run.case).to_dict()
-    ours, theirs = comparable(mine), comparable(case)
-    fixes = [f"--set {name}.{key}={toml_literal(theirs[name][key])}"
-             if theirs.get(name, {}).get(key) is not None else f"(no {name}.{key})"
-             for name in sorted(theirs.keys() | ours.keys())
-             for key in sorted(theirs.get(name, {}).keys() | ours.get(name, {}).keys())
-             if ours.get(name, {}).get(key) != theirs.get(name, {}).get(key)]
-    dx = float(mine["setup"]["spacing_ratio"])
-    coarse = mine["setup"].get("coarse_spacing_ratio")
+    return run
+
+
+def window_arguments(doc: str, runs_help: str) -> argparse.Namespace:
+    """The run folders, ``--from`` and ``--out-dir`` of a study over one window."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("runs", type=Path, nargs="+", help=runs_help)
+    parser.add_argument("--from", dest="start", type=float, default=35.0,
+                        help="the averaging window starts here (D/U); it ends at the "
+                             "shortest run's end")
+    parser.add_argument("--out-dir", type=Path, default=HERE)
+    return parser.parse_args()
+
+
+def check_refinement(folder: Path, run: Any, case: dict[str, Any]) -> None:
+    """Refuse a run that is not the case file refined as a whole, with the fix."""
+    fixes = case_fixes(run, case, REFINED_KEYS + ANALYSIS_KEYS)
+    setup = case_from_dict(run.case).to_dict()["setup"]
+    dx = float(setup["spacing_ratio"])
+    coarse = setup.get("coarse_spacing_ratio")
     if coarse is None or not math.isclose(float(coarse), COARSE_FACTOR * dx, rel_tol=1e-9):
         fixes.append(f"--set setup.coarse_spacing_ratio={COARSE_FACTOR * dx:g}")
     if fixes:
@@ -149,20 +174,11 @@ def power_law_limit(dx: list[float], f: list[float]) -> dict[str, Any]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("runs", type=Path, nargs="+", help="finished run folders, one per dx")
-    parser.add_argument("--from", dest="start", type=float, default=35.0,
-                        help="the averaging window starts here (D/U); it ends at the "
-                             "shortest run's end")
-    parser.add_argument("--out-dir", type=Path, default=HERE)
-    args = parser.parse_args()
-
+    args = window_arguments(__doc__, "finished run folders, one per dx")
     case = load_case(HERE.parents[1] / "cases" / f"{CASE}.toml").to_dict()
     runs = []
     for folder in args.runs:
-        run = load_run(folder)
-        if not run.summary:
-            raise SystemExit(f"{folder} has no summary.json: the run did not finish")
+        run = load_finished(folder)
         check_refinement(folder, run, case)
         # the lattice's own spacing (the nearest to spacing_ratio that divides the zone)
         runs.append((float(run.summary["dx"]) / float(run.case["setup"]["diameter"]),
