@@ -32,7 +32,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from resolution import case_fixes, load_finished, window_arguments, window_figures
+from resolution import case_fixes, load_finished, run_record, window_arguments, window_figures
 from throughflow import plots
 from throughflow.case import load_case
 from throughflow.provenance import git_revision
@@ -110,12 +110,7 @@ def main() -> None:
         "what": f"Re = 100 graded ({CASE}): Cd, its parts and St against the inflow and "
                 "outflow distances and the width (issue 6, the widest-domain Cd)",
         "window": [args.start, end],
-        "runs": [{**g, "run": str(folder), "n_particles": run.summary["n_particles"],
-                  "n_steps": run.summary["n_steps"], "wall_seconds": run.summary["wall_seconds"],
-                  "threads": run.summary.get("threads"),
-                  "largest_hole_dx": run.summary["largest_hole_dx"],
-                  "particles_inside_body": run.summary["particles_inside_body"],
-                  "mass_budget_error": run.summary["mass_budget_error"], **f}
+        "runs": [{**g, **run_record(folder, run), **f}
                  for (g, folder, run), f in zip(runs, figures, strict=True)],
         "git": git_revision(HERE.parents[1]),
     }

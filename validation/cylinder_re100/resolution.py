@@ -102,6 +102,16 @@ def window_arguments(doc: str, runs_help: str) -> argparse.Namespace:
     return parser.parse_args()
 
 
+def run_record(folder: Path, run: Any) -> dict[str, Any]:
+    """A run's folder, size, cost and checks, as the study scripts' JSON lists them."""
+    summary = run.summary
+    return {"run": str(folder), "n_particles": summary["n_particles"],
+            "n_steps": summary["n_steps"], "wall_seconds": summary["wall_seconds"],
+            "threads": summary.get("threads"), "largest_hole_dx": summary["largest_hole_dx"],
+            "particles_inside_body": summary["particles_inside_body"],
+            "mass_budget_error": summary["mass_budget_error"]}
+
+
 def check_refinement(folder: Path, run: Any, case: dict[str, Any]) -> None:
     """Refuse a run that is not the case file refined as a whole, with the fix."""
     fixes = case_fixes(run, case, REFINED_KEYS + ANALYSIS_KEYS)
@@ -218,12 +228,7 @@ def main() -> None:
         "what": f"Re = 100, 8 D graded ({CASE}) refined as a whole: Cd, its parts and St "
                 "against dx (issue 6, the widest-domain Cd)",
         "window": [args.start, end],
-        "runs": [{"dx": dx, "run": str(folder), "n_particles": run.summary["n_particles"],
-                  "n_steps": run.summary["n_steps"], "wall_seconds": run.summary["wall_seconds"],
-                  "threads": run.summary.get("threads"),
-                  "largest_hole_dx": run.summary["largest_hole_dx"],
-                  "particles_inside_body": run.summary["particles_inside_body"],
-                  "mass_budget_error": run.summary["mass_budget_error"],
+        "runs": [{"dx": dx, **run_record(folder, run),
                   "setup": {key: run.case["setup"].get(key) for key in REFINED_KEYS},
                   **f}
                  for (dx, folder, run), f in zip(runs, figures, strict=True)],
