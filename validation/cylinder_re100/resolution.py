@@ -91,14 +91,21 @@ def load_finished(folder: Path) -> Any:
     return run
 
 
-def window_arguments(doc: str, runs_help: str) -> argparse.Namespace:
-    """The run folders, ``--from`` and ``--out-dir`` of a study over one window."""
+def window_arguments(doc: str, runs_help: str, keep_stored: bool = False,
+                     ) -> argparse.Namespace:
+    """The run folders, ``--from`` and ``--out-dir`` of a study over one window (and
+    ``--keep-stored`` where the study can keep its JSON's earlier rows)."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     parser.add_argument("runs", type=Path, nargs="+", help=runs_help)
     parser.add_argument("--from", dest="start", type=float, default=35.0,
                         help="the averaging window starts here (D/U); it ends at the "
                              "shortest run's end")
     parser.add_argument("--out-dir", type=Path, default=HERE)
+    if keep_stored:
+        parser.add_argument("--keep-stored", action="store_true",
+                            help="keep the rows of the JSON already in --out-dir for the "
+                                 "runs not given (same window), so that one new run can "
+                                 "join runs whose folders are gone")
     return parser.parse_args()
 
 
@@ -153,6 +160,10 @@ def window_figures(run: Any, start: float, end: float) -> dict[str, Any]:
         raise SystemExit(f"{run.path} has {len(t)} outputs in t = {start:g}-{end:g}: too few "
                          f"for a shedding frequency ({MIN_OUTPUTS}); start the window earlier")
     found = shedding(t, cl, 1.0, 1.0)
+    if found.n_periods == 0:
+        raise SystemExit(f"{run.path}: Cl completes no shedding period in t = {start:g}-"
+                         f"{end:g}, so it has no St or lift amplitude there; run it longer "
+                         "or start the window later")
     parts, source = drag_parts(run, start, end)
     return {"cd_mean": float(cd.mean()), **parts, "parts_from": source,
             "strouhal": float(found.strouhal),
