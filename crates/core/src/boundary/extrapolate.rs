@@ -102,9 +102,9 @@ pub fn interior_state<const D: usize>(
     let Interior {
         particles,
         neighbors,
-        search,
         sbox,
         area,
+        ..
     } = *interior;
     let xi = particles.x[i];
     let hi = particles.h[i];
@@ -129,12 +129,53 @@ pub fn interior_state<const D: usize>(
         }
     }
     // Fall back to the projection of the particle on the face.
-    let s = zone.signed_distance(&xi);
-    let mut face = xi;
+    face_state(interior, &face_point(zone, &xi, sbox), hi, scratch)
+}
+
+/// Whether zone particle `i` has a fluid particle among its neighbours. One that has none
+/// cannot be fitted at its own position and takes the face state at `face_point`.
+pub fn reaches_interior<const D: usize>(interior: &Interior<'_, D>, i: usize) -> bool {
+    interior
+        .neighbors
+        .neighbors(i)
+        .iter()
+        .any(|&b| interior.particles.kind[b as usize] == ParticleKind::Fluid)
+}
+
+/// The projection of `x` on the zone's face, face_point + (d - (d . n) n) with
+/// d = x - face_point. Computed this way the projection depends on the transverse position
+/// alone: for a face normal to an axis the normal component is the face point's exactly,
+/// so the particles of one row of an inflow lattice (the same transverse position) have
+/// the same face point to the bit and can share one extrapolation.
+pub fn face_point<const D: usize>(zone: &Zone<D>, x: &Vector<D>, sbox: &SearchBox<D>) -> Vector<D> {
+    let mut d = [0.0; D];
     for k in 0..D {
-        face[k] -= s * zone.normal[k];
+        d[k] = x[k] - zone.face_point[k];
+    }
+    let along: f64 = (0..D).map(|k| d[k] * zone.normal[k]).sum();
+    let mut face = zone.face_point;
+    for k in 0..D {
+        face[k] += d[k] - along * zone.normal[k];
     }
     sbox.wrap(&mut face);
+    face
+}
+
+/// The interior state extrapolated to the face point `face` for a zone particle of
+/// smoothing length `hi`.
+pub fn face_state<const D: usize>(
+    interior: &Interior<'_, D>,
+    face: &Vector<D>,
+    hi: f64,
+    scratch: &mut Scratch<D>,
+) -> (Option<InteriorState<D>>, Support) {
+    let Interior {
+        particles,
+        search,
+        area,
+        ..
+    } = *interior;
+    let face = *face;
     // First with the particle's own h: the common case, a particle as fine as the interior
     // next to the face, and the cheapest query.
     let own = CubicSpline::<D>::support(hi);
@@ -354,6 +395,60 @@ mod tests {
         );
         assert!(s.v[1].abs() < 1e-10, "v = {}", s.v[1]);
         assert!((s.p - (71.4 + 0.5 * 0.03)).abs() < 1e-9, "p = {}", s.p);
+    }
+
+    #[test]
+    fn particles_of_one_row_out_of_reach_share_the_face_state_to_the_bit() {
+        // zone particles at one transverse position and several depths, none within reach
+        // of the interior: their face points are one point, and the per-particle
+        // extrapolation gives each the state of a single face extrapolation there
+        let (mut p, fine) = graded_outlet(10, 0.1, 3);
+        let row: Vec<usize> = [0.61, 0.87, 1.33, 1.71]
+            .iter()
+            .map(|&x| {
+                p.push(ParticleInit {
+                    x: [x, p.x[fine][1]],
+                    v: [1.0, 0.0],
+                    rho: 1.0,
+                    e: 178.5,
+                    m: 0.055 * 0.055,
+                    h: p.h[fine],
+                    kind: ParticleKind::Outflow,
+                })
+            })
+            .chain([fine])
+            .collect();
+        p.p.iter_mut().for_each(|p| *p = 71.4);
+        let zone = outflow_zone();
+        let sbox = SearchBox::open();
+        let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
+        let mut search = NeighborSearch::new();
+        let mut neighbors = NeighborList::default();
+        search.update(&sbox, &p.x, &radii, &mut neighbors).unwrap();
+        let interior = Interior {
+            particles: &p,
+            neighbors: &neighbors,
+            search: &search,
+            sbox: &sbox,
+            area: None,
+        };
+        let face = face_point(&zone, &p.x[fine], &sbox);
+        assert_eq!(
+            face,
+            [0.0, p.x[fine][1]],
+            "the face point is on the face, at the same y"
+        );
+        let shared = face_state(&interior, &face, p.h[fine], &mut Scratch::default());
+        assert!(shared.0.is_some());
+        for &i in &row {
+            assert!(
+                !reaches_interior(&interior, i),
+                "particle {i} reaches the interior"
+            );
+            assert_eq!(face_point(&zone, &p.x[i], &sbox), face);
+            let own = interior_state(&interior, &zone, i, &mut Scratch::default());
+            assert_eq!(own, shared, "particle {i}");
+        }
     }
 
     #[test]

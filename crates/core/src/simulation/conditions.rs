@@ -5,8 +5,20 @@ use rayon::prelude::*;
 
 use super::Simulation;
 use crate::boundary::conditions::{ConditionContext, ZoneParticleState};
-use crate::boundary::extrapolate::{interior_state, Interior, Scratch, Support};
+use crate::boundary::extrapolate::{
+    face_point, face_state, interior_state, reaches_interior, Interior, InteriorState, Scratch,
+    Support,
+};
 use crate::particles::ParticleKind;
+use crate::vector::Vector;
+
+/// A face extrapolation that zone particles can share: the zone, the face point and the
+/// smoothing length, as bits (the same bits give the same extrapolation).
+type FaceKey<const D: usize> = (usize, [u64; D], u64);
+
+fn face_key<const D: usize>(zone: usize, face: &Vector<D>, h: f64) -> FaceKey<D> {
+    (zone, face.map(f64::to_bits), h.to_bits())
+}
 
 impl<const D: usize> Simulation<D> {
     /// Set the state of every zone particle from its zone's condition, reading the interior
@@ -27,6 +39,37 @@ impl<const D: usize> Simulation<D> {
         };
         // Conditions work in physical variables; with a duct the store holds sigma = rho A.
         let area_of = |i: usize| area.map_or(1.0, |a| a[i]);
+        // A zone particle with no fluid neighbour takes the face state at its projection
+        // on the face. The particles of one inflow-lattice row share that projection and
+        // their h (most of an inflow zone is beyond the fine rows' reach), so each distinct
+        // one is extrapolated once, in a pass of its own, instead of once per particle.
+        let out_of_reach = |i: usize| -> Option<(FaceKey<D>, Vector<D>)> {
+            let z = membership[i]? as usize;
+            let zone = &zones[z];
+            if !zone.condition.needs_interior() || reaches_interior(&interior, i) {
+                return None;
+            }
+            let face = face_point(zone, &particles.x[i], sbox);
+            Some((face_key(z, &face, particles.h[i]), face))
+        };
+        let mut faces: Vec<(FaceKey<D>, Vector<D>, f64)> = (0..particles.len())
+            .into_par_iter()
+            .filter_map(|i| out_of_reach(i).map(|(key, face)| (key, face, particles.h[i])))
+            .collect();
+        faces.sort_unstable_by_key(|&(key, _, _)| key);
+        faces.dedup_by_key(|&mut (key, _, _)| key);
+        let face_states: Vec<(Option<InteriorState<D>>, Support)> = faces
+            .par_iter()
+            .map_init(Scratch::<D>::default, |scratch, (_, face, h)| {
+                face_state(&interior, face, *h, scratch)
+            })
+            .collect();
+        let shared = |key: &FaceKey<D>| {
+            let k = faces
+                .binary_search_by_key(key, |&(key, _, _)| key)
+                .expect("every out-of-reach face point was extrapolated");
+            face_states[k]
+        };
         let updates: Vec<Option<(ZoneParticleState<D>, Support)>> = (0..particles.len())
             .into_par_iter()
             .map_init(Scratch::<D>::default, |scratch, i| {
@@ -37,10 +80,12 @@ impl<const D: usize> Simulation<D> {
                     v: particles.v[i],
                     e: particles.e[i],
                 };
-                let (interior, support) = if zone.condition.needs_interior() {
-                    interior_state(&interior, zone, i, scratch)
-                } else {
+                let (interior, support) = if !zone.condition.needs_interior() {
                     (None, Support::AtParticle)
+                } else if let Some((key, _)) = out_of_reach(i) {
+                    shared(&key)
+                } else {
+                    interior_state(&interior, zone, i, scratch)
                 };
                 let ctx = ConditionContext {
                     gas: &gas,
