@@ -349,3 +349,28 @@ def test_heat_conduction_without_a_viscosity_says_the_fix() -> None:
     error = rejected(minimal(physics={"heat_conduction": {"prandtl": 0.71}}))
     assert error.keys == ["physics.heat_conduction"]
     assert "[physics.physical_viscosity]" in str(error)
+
+
+def test_density_diffusion_form_is_molteni_colagrossi_s_unless_asked_for() -> None:
+    data = tomllib.loads((ROOT / "cases" / "cylinder_re40_nonreflecting.toml").read_text())
+    case = case_from_dict(data, ())
+    assert case.physics.density_diffusion.form == "density"
+    assert physics_settings(case)["density_diffusion"]["form"] == "density"
+    changed = case_from_dict(data, ("physics.density_diffusion.form=pressure_isentropic",))
+    assert physics_settings(changed)["density_diffusion"]["form"] == "pressure_isentropic"
+    error = rejected(data, ("physics.density_diffusion.form=entropy",))
+    assert error.keys == ["physics.density_diffusion.form"]
+
+
+def test_the_pressure_form_of_the_diffusion_is_refused_in_a_duct() -> None:
+    from throughflow.runner import new_simulation
+
+    case = load_case(ROOT / "cases" / "nozzle_subsonic.toml",
+                     ["physics.density_diffusion.delta=0.1",
+                      "physics.density_diffusion.form=pressure_isentropic"])
+    with pytest.raises(ValueError, match="pressure_isentropic.*duct"):
+        new_simulation(case, case.setup_spec.make_initial(case), 1)
+    allowed = load_case(ROOT / "cases" / "nozzle_subsonic.toml",
+                        ["physics.density_diffusion.delta=0.1",
+                         "physics.density_diffusion.form=density"])
+    new_simulation(allowed, allowed.setup_spec.make_initial(allowed), 1)

@@ -34,6 +34,8 @@ class RepulsionSettings(TypedDict):
 
 class DensityDiffusionSettings(TypedDict):
     delta: float  # Molteni-Colagrossi coefficient, 0 to 1
+    # "density" (the default when absent) or "pressure_isentropic"
+    form: str
 
 class HeatConductionSettings(TypedDict):
     conductivity: float  # K = k / c_v in D e/Dt = (1/rho) div(K grad e); gamma mu / Pr

@@ -106,6 +106,29 @@ pub struct WallContact {
 pub struct DensityDiffusion {
     /// The coefficient (0.1 is the usual choice).
     pub delta: f64,
+    /// What is diffused, and whether the internal energy moves with it.
+    pub form: DiffusionForm,
+}
+
+/// The forms of the density diffusion (physics/density_diffusion.rs says why there are
+/// two).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DiffusionForm {
+    /// Molteni & Colagrossi's: the density differences of the pairs; the internal energy
+    /// is left as it is.
+    Density,
+    /// The pressure differences over the pair's mean c^2 (what the term is there to damp),
+    /// and each particle's diffused density comes with the isentropic change of its
+    /// internal energy, D e = (p / rho^2) D rho: a particle-scale scatter of entropy at
+    /// uniform pressure is left alone, and the diffusion makes none.
+    PressureIsentropic,
+}
+
+impl DiffusionForm {
+    /// Whether the diffusion's density change carries the isentropic energy change.
+    pub fn is_isentropic(self) -> bool {
+        matches!(self, DiffusionForm::PressureIsentropic)
+    }
 }
 
 /// Heat conduction (Fourier's law; beyond the paper), physics/heat_conduction.rs.
@@ -269,6 +292,11 @@ impl PhysicsSettings {
                 d.delta >= 0.0 && d.delta <= 1.0,
                 "physics.density_diffusion.delta",
                 "must be in [0, 1] (0.1 is the usual value)",
+            )?;
+            require(
+                d.form != DiffusionForm::PressureIsentropic || self.duct.is_none(),
+                "physics.density_diffusion.form",
+                "'pressure_isentropic' is not defined for a quasi-1D duct (its state holds rho A and p A, whose differences mix the area in); use 'density'",
             )?;
         }
         if let Some(c) = self.heat_conduction {

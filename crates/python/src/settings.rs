@@ -6,9 +6,9 @@ use pyo3::types::PyDict;
 use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
-    ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, ParticleShifting,
-    PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength, StepScheme,
-    TimeStepControl, ViscositySwitch, ViscousForm, WallContact,
+    ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, KernelCorrection,
+    ParticleShifting, PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength,
+    StepScheme, TimeStepControl, ViscositySwitch, ViscousForm, WallContact,
 };
 
 /// The named option of a string key `dotted` (its last part in `d`): the first of
@@ -117,6 +117,14 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         .map(|t| -> PyResult<_> {
             Ok(DensityDiffusion {
                 delta: required(&t, "delta")?,
+                form: choice(
+                    &t,
+                    "density_diffusion.form",
+                    &[
+                        ("density", DiffusionForm::Density),
+                        ("pressure_isentropic", DiffusionForm::PressureIsentropic),
+                    ],
+                )?,
             })
         })
         .transpose()?;

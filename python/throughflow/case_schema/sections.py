@@ -100,6 +100,17 @@ class DensityDiffusion(CaseModel):
     delta: float = Field(default=0.1, ge=0, le=1,
                          description="the coefficient of the diffusion term (0.1 is usual)",
                          examples=[0.1])
+    form: Literal["density", "pressure_isentropic"] = Field(
+        default="density",
+        description=("what is diffused: 'density' is Molteni & Colagrossi's term, the "
+                     "density differences at constant internal energy, which moves each "
+                     "particle off its isentrope (the acoustic noise it damps becomes a "
+                     "temperature noise); 'pressure_isentropic' diffuses (p_a - p_b) / c^2 "
+                     "instead and gives the diffused density its isentropic energy, "
+                     "D e = (p / rho^2) D rho, so it makes no entropy and leaves an entropy "
+                     "scatter at uniform pressure alone (beyond the paper; "
+                     "crates/core/src/physics/density_diffusion.rs)"),
+        examples=["density"])
 
 
 class HeatConduction(CaseModel):

@@ -250,12 +250,21 @@ impl<const D: usize> TermColumns<D> {
         match settings.density_diffusion {
             Some(diffusion) => {
                 let volume_b = &batch.volume_b[..n];
+                let pressure_half_b = &batch.pressure_half_b[..n];
                 let dx_dot_plain_grad = &self.dx_dot_plain_grad[..n];
                 for k in 0..n {
+                    let c = 0.5 * (fa.c + c_b[k]);
+                    let difference = diffusion.difference(
+                        fa.rho,
+                        rho_b[k],
+                        fa.pressure_half,
+                        pressure_half_b[k],
+                        c,
+                    );
                     density_diffusion[k] = diffusion.rate(
                         h[k],
-                        0.5 * (fa.c + c_b[k]),
-                        fa.rho - rho_b[k],
+                        c,
+                        difference,
                         volume_b[k],
                         dx_dot_plain_grad[k],
                         inverse_softened[k],
@@ -421,6 +430,16 @@ impl<const D: usize> TermColumns<D> {
                 conducted += share;
             }
             de += conducted;
+        }
+        if let Some(diffusion) = inputs.settings.density_diffusion {
+            if diffusion.form.is_isentropic() {
+                // the diffused density's isentropic energy, once for the particle's sum
+                let mut diffused = 0.0;
+                for share in &self.density_diffusion[..n] {
+                    diffused += share;
+                }
+                de += diffusion.energy_rate(fa.pressure_half, diffused);
+            }
         }
         rate.de = de;
     }

@@ -353,14 +353,17 @@ pub(crate) fn pair_terms<const D: usize>(
         None => (0.0, 0.0),
     };
     let density_diffusion = match settings.density_diffusion {
-        Some(diffusion) => diffusion.rate(
-            h,
-            0.5 * (fa.c + fb.c),
-            rho_a - rho_b,
-            fb.volume,
-            dx_dot_plain_grad,
-            inverse_softened,
-        ),
+        Some(diffusion) => {
+            let c = 0.5 * (fa.c + fb.c);
+            diffusion.rate(
+                h,
+                c,
+                diffusion.difference(rho_a, rho_b, fa.pressure_half, fb.pressure_half, c),
+                fb.volume,
+                dx_dot_plain_grad,
+                inverse_softened,
+            )
+        }
         _ => 0.0,
     };
     let heat_conduction = match settings.heat_conduction {

@@ -8,8 +8,8 @@ use super::*;
 use crate::eos::IdealGas;
 use crate::particles::{ParticleInit, ParticleKind};
 use crate::settings::{
-    ArtificialViscosity, DensityDiffusion, HeatConduction, KernelCorrection, PhysicalViscosity,
-    Repulsion, SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
+    ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, KernelCorrection,
+    PhysicalViscosity, Repulsion, SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
 };
 
 /// Every model on, the repulsion with `exponent`.
@@ -37,7 +37,10 @@ fn all_models(exponent: f64) -> PhysicsSettings {
             zeta: 0.05,
             exponent,
         }),
-        density_diffusion: Some(DensityDiffusion { delta: 0.1 }),
+        density_diffusion: Some(DensityDiffusion {
+            delta: 0.1,
+            form: DiffusionForm::Density,
+        }),
         heat_conduction: Some(HeatConduction { conductivity: 0.02 }),
         wall_contact: Some(WallContact {
             strength: 4.0,
@@ -123,7 +126,7 @@ fn scalar_rate(inputs: &RateInputs<'_, 2>, a: usize, corr: Option<&Correction<2>
             rate.dv[k] -= p.m[a] * factor * g[k];
         }
     }
-    let mut conducted = 0.0;
+    let (mut conducted, mut diffused) = (0.0, 0.0);
     for &b in inputs.neighbors.neighbors(a) {
         let b = b as usize;
         let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
@@ -145,9 +148,15 @@ fn scalar_rate(inputs: &RateInputs<'_, 2>, a: usize, corr: Option<&Correction<2>
             rate.de += 0.5 * mb * correction;
         }
         conducted += pair.heat_conduction;
+        diffused += pair.density_diffusion;
     }
     if inputs.settings.heat_conduction.is_some() {
         rate.de += conducted;
+    }
+    if let Some(diffusion) = inputs.settings.density_diffusion {
+        if diffusion.form.is_isentropic() {
+            rate.de += diffusion.energy_rate(inputs.factors[a].pressure_half, diffused);
+        }
     }
     rate
 }
@@ -236,4 +245,109 @@ fn column_pass_is_bitwise_the_scalar_pair_loop_with_morris_viscosity() {
     settings.density_diffusion = None;
     settings.heat_conduction = None;
     check_bitwise(&settings);
+}
+
+#[test]
+fn column_pass_is_bitwise_the_scalar_pair_loop_with_each_diffusion_form() {
+    let mut settings = all_models(1.0);
+    settings.density_diffusion = Some(DensityDiffusion {
+        delta: 0.1,
+        form: DiffusionForm::PressureIsentropic,
+    });
+    check_bitwise(&settings);
+    settings.heat_conduction = None;
+    check_bitwise(&settings);
+}
+
+/// Only the density diffusion's rates, on the fixture at rest; with `uniform_pressure` the
+/// internal energy is set so that every particle's pressure is 1 (an entropy scatter, which
+/// no pressure difference drives), else the fixture's random densities and energies stay.
+fn diffusion_rates_at_rest(
+    form: DiffusionForm,
+    uniform_pressure: bool,
+) -> (Particles<2>, Vec<Rate<2>>) {
+    let mut f = fixture();
+    let gas = all_models(1.0).gas;
+    for a in 0..f.particles.len() {
+        f.particles.v[a] = [0.0; 2];
+        if uniform_pressure {
+            f.particles.e[a] = 1.0 / ((gas.gamma - 1.0) * f.particles.rho[a]);
+        }
+        f.particles.p[a] = gas.pressure(f.particles.rho[a], f.particles.e[a]);
+        f.particles.c[a] = gas.sound_speed(f.particles.rho[a], f.particles.p[a]);
+    }
+    let factors = ParticleFactors::of(&f.particles);
+    let mut settings = all_models(1.0);
+    settings.artificial_viscosity = None;
+    settings.physical_viscosity = None;
+    settings.repulsion = None;
+    settings.heat_conduction = None;
+    settings.wall_contact = None;
+    settings.density_diffusion = Some(DensityDiffusion { delta: 0.1, form });
+    let inputs = RateInputs {
+        particles: &f.particles,
+        neighbors: &f.neighbors,
+        sbox: &f.sbox,
+        settings: &settings,
+        factors: &factors,
+        correction: None,
+        duct: None,
+        wall_viscous_velocity: None,
+    };
+    let rates = compute_rates(&inputs);
+    (f.particles, rates)
+}
+
+#[test]
+fn the_pressure_form_leaves_an_entropy_scatter_at_uniform_pressure_alone() {
+    let (particles, density) = diffusion_rates_at_rest(DiffusionForm::Density, true);
+    let (_, pressure) = diffusion_rates_at_rest(DiffusionForm::PressureIsentropic, true);
+    let fluid: Vec<usize> = (0..particles.len())
+        .filter(|&a| particles.kind[a].has_rates())
+        .collect();
+    let largest = |rates: &[Rate<2>]| {
+        fluid
+            .iter()
+            .map(|&a| rates[a].drho.abs())
+            .fold(0.0, f64::max)
+    };
+    // Molteni-Colagrossi's form smooths the density scatter (rates of order delta h c
+    // drho / h^2 ~ 0.1 here) and so makes a pressure scatter; the pressure form sees
+    // differences of p only, here round-off.
+    assert!(largest(&density) > 1e-2, "{}", largest(&density));
+    assert!(
+        largest(&pressure) < 1e-12 * largest(&density),
+        "{}",
+        largest(&pressure)
+    );
+    for &a in &fluid {
+        assert!(
+            pressure[a].de.abs() < 1e-12,
+            "particle {a}: {}",
+            pressure[a].de
+        );
+    }
+}
+
+#[test]
+fn the_pressure_form_moves_each_particle_along_its_isentrope() {
+    // At rest with only the diffusion on and the fixture's scatter of pressure, D e =
+    // (p / rho^2) D rho for every particle, so the entropy's rate D(ln p - gamma ln rho) =
+    // D e / e - (gamma - 1) D rho / rho is 0; Molteni-Colagrossi's form leaves e alone.
+    let (particles, isentropic) = diffusion_rates_at_rest(DiffusionForm::PressureIsentropic, false);
+    let (_, plain) = diffusion_rates_at_rest(DiffusionForm::Density, false);
+    let gamma = all_models(1.0).gas.gamma;
+    let mut moved = 0;
+    for a in (0..particles.len()).filter(|&a| particles.kind[a].has_rates()) {
+        let (rho, e) = (particles.rho[a], particles.e[a]);
+        let rate = isentropic[a];
+        assert_eq!(plain[a].de, 0.0);
+        let entropy_rate = rate.de / e - (gamma - 1.0) * rate.drho / rho;
+        assert!(
+            entropy_rate.abs() <= 1e-13 * (rate.drho / rho).abs().max(1e-300),
+            "{a}"
+        );
+        moved += usize::from(rate.drho.abs() > 1e-3);
+    }
+    assert!(moved > 50, "the diffusion acts: {moved}");
 }
