@@ -17,7 +17,8 @@ CASES = ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting")
 SUMMARY_KEYS = {"cd_mean", "cd_pressure", "cd_viscous", "cl_mean", "cl_rms",
                 "recirculation_length", "separation_angle_deg", "cp_theta", "cp_rms_mean",
                 "particles_inside_body", "particles_past_wall_ring", "mass_budget_error",
-                "steady", "cp_theta_traction", "separation_angle_shear_deg"}
+                "steady", "cp_theta_traction", "cp_theta_quadratic",
+                "separation_angle_shear_deg"}
 NO_FILES = ["output.snapshots=false", "output.paraview=false", "output.plots=false"]
 
 
@@ -87,6 +88,51 @@ def test_mls_reproduces_a_linear_field_at_the_surface() -> None:
     points = measures.surface_points(0.5, np.arange(0, 181, 15.0))
     exact = 3.0 + 2.0 * points[:, 0] - 0.5 * points[:, 1]
     np.testing.assert_allclose(interpolate(points, f), exact, atol=1e-10)
+
+
+def test_quadratic_mls_reproduces_a_quadratic_field_at_the_surface() -> None:
+    x = _cloud()
+    def field(p: np.ndarray) -> np.ndarray:
+        return (1.0 + p[:, 0] - 2.0 * p[:, 1] + 0.7 * p[:, 0] ** 2 - 1.3 * p[:, 0] * p[:, 1]
+                + 0.4 * p[:, 1] ** 2)
+    points = measures.surface_points(0.5, np.arange(0, 181, 15.0))
+    quadratic = measures.PointInterpolator(x, h=0.2, order=2)
+    np.testing.assert_allclose(quadratic(points, field(x)), field(points), atol=1e-10)
+    # the linear fit cannot: one-sided at the wall it misses the curvature
+    linear = measures.PointInterpolator(x, h=0.2)
+    assert np.abs(linear(points, field(x)) - field(points)).max() > 1e-3
+
+
+def _potential_flow_cp(x: np.ndarray, radius: float = 0.5) -> np.ndarray:
+    """cp of the potential flow past a cylinder (U along +x): 2 R^2 cos(2 phi) / r^2 - R^4 / r^4,
+    1 - 4 sin^2(theta) on the surface."""
+    r2 = (x ** 2).sum(axis=1)
+    return 2.0 * radius ** 2 * (x[:, 0] ** 2 - x[:, 1] ** 2) / r2 ** 2 - radius ** 4 / r2 ** 2
+
+
+def test_quadratic_mls_surface_pressure_converges_at_second_order() -> None:
+    """On the potential flow's pressure (steep and curved normal to the wall, as the real
+    flow's outside the boundary layer) the surface value from the one-sided fit converges
+    at about second order with the quadratic basis, and the linear one's error is 2-5x
+    larger at the same spacing (h = 2 dx, jittered lattices)."""
+    theta = np.arange(0.0, 181.0, 5.0)
+    points = measures.surface_points(0.5, theta)
+    exact = 1.0 - 4.0 * np.sin(np.radians(theta)) ** 2
+    errors = {}
+    for dx in (0.05, 0.025):
+        rng = np.random.default_rng(3)
+        g = np.arange(-1.2, 1.2, dx) + 0.5 * dx
+        x = np.array([(a, b) for a in g for b in g]) + rng.uniform(-0.25 * dx, 0.25 * dx,
+                                                                  (len(g) ** 2, 2))
+        x = x[np.hypot(x[:, 0], x[:, 1]) > 0.5 + 0.25 * dx]
+        f = _potential_flow_cp(x)
+        for order in (1, 2):
+            fit = measures.PointInterpolator(x, h=2.0 * dx, order=order)(points, f)
+            errors[dx, order] = np.abs(fit - exact).max()
+    assert errors[0.05, 2] / errors[0.025, 2] > 3.5  # second order would be 4
+    assert errors[0.05, 1] > 2.0 * errors[0.05, 2]
+    assert errors[0.025, 1] > 3.0 * errors[0.025, 2]
+    assert errors[0.025, 2] < 0.03
 
 
 def test_mls_wraps_a_periodic_axis() -> None:
@@ -183,4 +229,8 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
     assert len(summary["cp_theta_traction"]) == 37
     cp_traction = {row[0]: row[1] for row in summary["cp_theta_traction"]}
     assert cp_traction[0.0] - cp_traction[90.0] > 1.0
+    # and from the quadratic fit
+    assert len(summary["cp_theta_quadratic"]) == 37
+    cp_quadratic = {row[0]: row[1] for row in summary["cp_theta_quadratic"]}
+    assert cp_quadratic[0.0] - cp_quadratic[90.0] > 1.0
     assert 1.0 < summary["cd_mean"] < 4.0

@@ -112,9 +112,11 @@ def compare(summary: dict[str, Any], ref: dict[str, Any]) -> dict[str, Any]:
         out["separation_angle_shear_deg"] = {
             "sph": shear_angle, "reference": best["separation_angle_deg"], "error": error,
             "met": abs(error) <= TARGETS["separation_deg"]}
-    # cp by MLS interpolation of the fluid pressure (the definition) and from the
-    # force on the wall particles (the traction, consistent with the pressure drag)
-    for key, name in (("cp_theta", "cp"), ("cp_theta_traction", "cp_traction")):
+    # cp by MLS interpolation of the fluid pressure (the definition; linear and
+    # quadratic) and from the force on the wall particles (the traction, consistent with
+    # the pressure drag)
+    for key, name in (("cp_theta", "cp"), ("cp_theta_quadratic", "cp_quadratic"),
+                      ("cp_theta_traction", "cp_traction")):
         table = np.array(summary.get(key) or [], dtype=float).reshape(-1, 3)
         if table.size:
             out[name] = cp_deviation(table, ref)
@@ -171,7 +173,8 @@ def stored(path: Path) -> StoredRun:
 
 
 def cp_tables(summary: dict[str, Any]) -> dict[str, Any]:
-    return {key: summary.get(key) for key in ("cp_theta", "cp_theta_traction")}
+    return {key: summary.get(key)
+            for key in ("cp_theta", "cp_theta_quadratic", "cp_theta_traction")}
 
 
 def plot_study(study: list[dict[str, Any]], ref: dict[str, Any], out_dir: Path) -> list[str]:

@@ -51,6 +51,9 @@ def read_run(folder: Path) -> dict:
     ref = reference()
     row["cp_deviation_mls"] = cp_deviation(np.array(summary["cp_theta"]), ref)
     row["cp_deviation_traction"] = cp_deviation(np.array(summary["cp_theta_traction"]), ref)
+    if summary.get("cp_theta_quadratic"):  # runs since 2026-12-21
+        row["cp_deviation_quadratic"] = cp_deviation(np.array(summary["cp_theta_quadratic"]),
+                                                     ref)
     return row
 
 

@@ -34,18 +34,22 @@ def cubic_spline_2d(r: FloatArray, h: float) -> FloatArray:
 
 
 class PointInterpolator:
-    """First-order MLS from scattered particles to query points in 2D, with an optional
-    periodic ``y`` (minimum image).
+    """MLS of ``order`` 1 (linear) or 2 (quadratic) from scattered particles to query
+    points in 2D, with an optional periodic ``y`` (minimum image).
 
     Build once per particle set (``positions`` (N, 2)); ``__call__(queries, values)``
     returns the fitted values at ``queries`` (M, 2) for ``values`` (N,) or (N, k). A point
-    with fewer than three neighbours, or a singular moment matrix, gets NaN.
+    with fewer neighbours than the basis has terms (3 linear, 6 quadratic), or a singular
+    moment matrix, gets NaN.
     """
 
     def __init__(self, positions: FloatArray, h: float,
-                 periodic_y: tuple[float, float] | None = None):
+                 periodic_y: tuple[float, float] | None = None, order: int = 1):
+        if order not in (1, 2):
+            raise ValueError(f"MLS order must be 1 or 2, not {order!r}")
         self.positions = np.asarray(positions, dtype=float)
         self.h = float(h)
+        self.order = order
         self.periodic_y = periodic_y
         data = self.positions.copy()
         boxsize = None
@@ -82,16 +86,21 @@ class PointInterpolator:
         ``weights @ values[indices]``; empty arrays when the fit is impossible."""
         index = np.asarray(self._tree.query_ball_point(self._tree_point(query), 2.0 * self.h),
                            dtype=int)
-        if index.size < 3:
+        terms = 3 if self.order == 1 else 6
+        if index.size < terms:
             return np.empty(0, int), np.empty(0)
         d = self._displacement(np.asarray(query, dtype=float), index)
         w = cubic_spline_2d(np.hypot(d[:, 0], d[:, 1]), self.h)
-        basis = np.column_stack([np.ones(len(d)), d / self.h])
+        s = d / self.h
+        columns = [np.ones(len(d)), s[:, 0], s[:, 1]]
+        if self.order == 2:
+            columns += [s[:, 0] ** 2, s[:, 0] * s[:, 1], s[:, 1] ** 2]
+        basis = np.column_stack(columns)
         moment = basis.T @ (w[:, None] * basis)
         if np.linalg.cond(moment) > 1e10:
             return np.empty(0, int), np.empty(0)
         # value at d = 0: first row of M^-1 applied to sum w_j basis_j f_j
-        coefficients = np.linalg.solve(moment, np.eye(3)[0])
+        coefficients = np.linalg.solve(moment, np.eye(terms)[0])
         return index, w * (basis @ coefficients)
 
     def __call__(self, queries: FloatArray, values: FloatArray) -> FloatArray:

@@ -11,7 +11,10 @@
   output with t >= average_from, on the upper and lower halves, their average taken as
   the sample (the flow is symmetric); the summary holds its time mean and RMS deviation.
   p_inf is the time mean of the pressure at the inflow face (the mean over the fluid
-  particles within h of it), as the reference's ``cp_inletavg``.
+  particles within h of it), as the reference's ``cp_inletavg``. ``cp_theta_quadratic``
+  is the same with a quadratic MLS basis: the linear fit, one-sided at the wall, misses
+  the pressure's curvature normal to it (on the potential flow's pressure at h = 0.1 D its
+  error is 2.6x the quadratic fit's, tests/test_cylinder.py).
 - The wake: the recirculation length from the time-mean centreline velocity (MLS at
   y = 0), the separation angle from the time-mean tangential velocity one spacing off the
   wall (MLS), both halves averaged.
@@ -160,8 +163,10 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
         inside = snap["kind"] == fluid
         x, v, p = snap["x"][inside], snap["v"][inside], snap["p"][inside]
         interpolate = measures.PointInterpolator(x, h, (-half, half))
+        quadratic = measures.PointInterpolator(x, h, (-half, half), order=2)
         values = np.column_stack([p, v])
         at_surface = [interpolate(s, values)[:, 0] for s in surface]
+        at_surface_quadratic = [quadratic(s, p) for s in surface]
         at_near = [np.einsum("ij,ij->i", interpolate(s, values)[:, 1:], tg)
                    for s, tg in zip(near, tangents, strict=True)]
         at_face = (x[:, 0] >= face) & (x[:, 0] < face + h)
@@ -170,6 +175,7 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
             **traction,
             "t": t / unit,
             "p_surface": 0.5 * (at_surface[0] + at_surface[1]),
+            "p_surface_quadratic": 0.5 * (at_surface_quadratic[0] + at_surface_quadratic[1]),
             "p_upper": at_surface[0], "p_lower": at_surface[1],
             "u_tangential": 0.5 * (at_near[0] + at_near[1]),
             "u_centreline": interpolate(line, v[:, :1])[:, 0],
@@ -349,6 +355,9 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
                    for s in samples])
     theta = np.arange(0.0, 180.0 + 1e-9, THETA_STEP)
     table = _cp_table(theta, cp)
+    cp_quadratic = np.array([measures.pressure_coefficient(s["p_surface_quadratic"], p_inf,
+                                                           ref["rho"], ref["u"])
+                             for s in samples if "p_surface_quadratic" in s])
     u_line = np.nanmean([s["u_centreline"] for s in samples], axis=0)
     line_x = np.arange(R, R + CENTRELINE_LENGTH * case.setup.diameter,
                        0.25 * lattice_spacing(case.setup))
@@ -361,6 +370,7 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
     lower = np.array([s["p_lower"] for s in samples]).mean(axis=0)
     return {
         "cp_theta": table,
+        "cp_theta_quadratic": _cp_table(theta, cp_quadratic) if cp_quadratic.size else [],
         "cp_rms_mean": float(np.mean([row[2] for row in table])),
         "cp_asymmetry_max": float(np.nanmax(np.abs(upper - lower))
                                   / (0.5 * ref["rho"] * ref["u"] ** 2)),
