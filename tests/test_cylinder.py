@@ -113,7 +113,7 @@ def _potential_flow_cp(x: np.ndarray, radius: float = 0.5) -> np.ndarray:
 def test_quadratic_mls_surface_pressure_converges_at_second_order() -> None:
     """On the potential flow's pressure (steep and curved normal to the wall, as the real
     flow's outside the boundary layer) the surface value from the one-sided fit converges
-    at about second order with the quadratic basis, and the linear one's error is 2-5x
+    at about second order with the quadratic basis, and the linear one's error is 2.5-5x
     larger at the same spacing (h = 2 dx, jittered lattices)."""
     theta = np.arange(0.0, 181.0, 5.0)
     points = measures.surface_points(0.5, theta)
@@ -129,10 +129,10 @@ def test_quadratic_mls_surface_pressure_converges_at_second_order() -> None:
         for order in (1, 2):
             fit = measures.PointInterpolator(x, h=2.0 * dx, order=order)(points, f)
             errors[dx, order] = np.abs(fit - exact).max()
-    assert errors[0.05, 2] / errors[0.025, 2] > 3.5  # second order would be 4
-    assert errors[0.05, 1] > 2.0 * errors[0.05, 2]
-    assert errors[0.025, 1] > 3.0 * errors[0.025, 2]
-    assert errors[0.025, 2] < 0.03
+    assert errors[0.05, 2] / errors[0.025, 2] > 4.0  # second order; measured 6.5
+    assert errors[0.05, 1] > 2.0 * errors[0.05, 2]  # 2.6
+    assert errors[0.025, 1] > 4.0 * errors[0.025, 2]  # 5.0
+    assert errors[0.025, 2] < 0.025  # 0.017
 
 
 def test_mls_wraps_a_periodic_axis() -> None:

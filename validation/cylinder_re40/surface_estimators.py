@@ -17,9 +17,11 @@ Fields (cp = (p - p_ref) / (0.5 rho U^2)):
 - ``reference_rays``: the reference's cp(theta) (``../shared/reference/cylinder_re40_w8``)
   held constant along rays from the centre (no normal gradient).
 
-The deviation from the surface value is each estimator's own error, a floor under what any
-run at that spacing can show against the reference. Writes ``surface_estimators.json`` next
-to this file, or into ``--out-dir``.
+The deviation from the surface value is each estimator's own error on a smooth field without
+noise, on this layout. (The wall particles' pressure is the wall model's in both, as in a
+run: the core sets their internal energy to the Shepard average of the fluid's before the
+forces, so the field's values inside the body are not used.) Writes
+``surface_estimators.json`` next to this file, or into ``--out-dir``.
 
 Usage (from the repository root)::
 
@@ -59,7 +61,7 @@ def field_cp(name: str, x: np.ndarray, radius: float) -> tuple[np.ndarray, np.nd
     """cp at the particles ``x`` and on the surface at THETA for the field ``name``."""
     theta = np.degrees(np.arctan2(np.abs(x[:, 1]), -x[:, 0]))
     if name == "potential":
-        r2 = np.maximum((x**2).sum(axis=1), radius**2)  # inside the body: its surface value
+        r2 = np.maximum((x**2).sum(axis=1), radius**2)  # finite inside the body (unused there)
         cos2 = np.cos(2.0 * np.radians(theta))
         return (2.0 * radius**2 * cos2 / r2 - radius**4 / r2**2,
                 1.0 - 4.0 * np.sin(np.radians(THETA)) ** 2)
@@ -72,6 +74,8 @@ def field_cp(name: str, x: np.ndarray, radius: float) -> tuple[np.ndarray, np.nd
 def read_back(spacing: float, field: str) -> dict:
     tables = load_case(CASE).to_dict()
     tables["setup"]["spacing_ratio"] = spacing
+    # one evaluation: the wall force read back is that of the given state, not of a
+    # predicted half step
     tables["time_step"] = {**tables.get("time_step", {}), "scheme": "one_evaluation"}
     case = case_from_dict(tables)
     ref = reference_state(case)
@@ -92,14 +96,14 @@ def read_back(spacing: float, field: str) -> dict:
         fit = measures.PointInterpolator(initial.x[fluid], h, (-half, half), order=order)
         read[key] = (fit(surface, p[fluid]) - ref["p"]) / q
 
-    # the wall force after one step from rest (the fluid has not moved: dt ~ 1e-3 D/U)
+    # the wall force of one step of 1e-9 D/U from rest (the fluid has not moved)
     sim = new_simulation(case, initial, 1)
     sim.advance(1e-9, 1)
     forces = sim.wall_particle_forces()
     arrays = sim.arrays()
     ids = np.asarray(arrays["id"])
-    order = np.argsort(ids)
-    at = order[np.searchsorted(ids, forces["id"], sorter=order)]
+    by_id = np.argsort(ids)
+    at = by_id[np.searchsorted(ids, forces["id"], sorter=by_id)]
     dx = lattice_spacing(case.setup)
     width = math.degrees(dx / (radius - 0.5 * dx))  # as the summary's (cylinder_measures)
     normal, _ = measures.surface_traction(np.asarray(arrays["x"])[at][:, :2],

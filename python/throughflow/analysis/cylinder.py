@@ -10,7 +10,9 @@ Interpolation to a point is first-order moving least squares (MLS): a weighted l
 fit of ``f(x) ~ a + b . (x - x0)`` over the fluid particles within ``2 h`` of ``x0``, weights
 the cubic spline, so a linear field is reproduced exactly even with the one-sided support
 next to the wall (the surface pressure is "first-order interpolation of fluid pressure at
-the surface", issue 5).
+the surface", issue 5). ``order=2`` adds the quadratic terms, so a quadratic field is
+reproduced too (the pressure's curvature normal to the wall), at the price of weights that
+amplify a particle-scale scatter about twice as much.
 """
 
 from __future__ import annotations
