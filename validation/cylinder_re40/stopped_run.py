@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 from throughflow.case import case_from_dict
-from throughflow.io.checkpoint import RECORD_DIR, checkpoint_dir
+from throughflow.io.checkpoint import RECORD_DIR, checkpoint_dir, read_records
 from throughflow.runner import RunResult
 
 HERE = Path(__file__).resolve().parent
@@ -46,16 +46,12 @@ def result_from_records(folder: Path, average_from: float, steady_span: float,
     tables["setup"]["steady_span"] = steady_span
     case = case_from_dict(tables)
     result = RunResult(case=case, out_dir=None, time=0.0, final={})
-    for path in sorted((checkpoint_dir(folder) / RECORD_DIR).glob("record_*.npz")):
-        with np.load(path, allow_pickle=False) as data:
-            text = json.loads(str(data["json"]))
-            fields = {key[len("field."):]: data[key] for key in data.files
-                      if key.startswith("field.")}
-        row = text["row"]
+    count = len(list((checkpoint_dir(folder) / RECORD_DIR).glob("record_*.npz")))
+    for row, core_diagnostics, fields in read_records(folder, count):
         if until is not None and row["t"] > until + 1e-9:
             break
         result.diagnostics.append(row)
-        result.core_diagnostics.append(text["core_diagnostics"])
+        result.core_diagnostics.append(core_diagnostics)
         result.snapshots.append((row["t"], fields))
         result.time = row["t"]
     if not result.snapshots:
