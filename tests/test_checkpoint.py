@@ -196,10 +196,12 @@ def cylinder_case(*extra: str):
                                 "output.plots=false", "run.threads=2", *extra])
 
 
-def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path) -> None:
-    """Walls (density scales, impulse), Giles zones and births/removals: state() written to
-    a checkpoint file and read back restores a simulation that steps on bitwise."""
-    case = cylinder_case()
+@pytest.mark.parametrize("wall_density", ["kernel_sum", "fluid_referenced"])
+def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path, wall_density) -> None:
+    """Walls (density scales and initial densities, impulse), Giles zones and
+    births/removals: state() written to a checkpoint file and read back restores a
+    simulation that steps on bitwise."""
+    case = cylinder_case(f"physics.wall_density={wall_density}")
     initial = case.setup_spec.make_initial(case)
     settings = physics_settings(case)
 
@@ -239,6 +241,25 @@ def test_a_damaged_state_is_refused(tmp_path) -> None:
     state = sim.state()
     with pytest.raises(ValueError, match="zones"):
         _core.Simulation.restore(2, settings, state, initial.domain, 1, initial.zones[:1])
+
+
+def test_a_checkpoint_without_the_walls_initial_densities_restarts_the_plain_sum_only(
+        ) -> None:
+    """Checkpoints written before the walls' initial densities were kept (2026-12-21) lack
+    them: the plain kernel sum, which never reads them, restarts; the fluid-referenced wall
+    density is refused with the fix."""
+    case = cylinder_case()
+    initial = case.setup_spec.make_initial(case)
+    settings = physics_settings(case)
+    sim = _core.Simulation(2, settings, initial.particles(), initial.domain, 1, initial.zones)
+    sim.advance(until=0.1)
+    old = {key: value for key, value in sim.state().items()
+           if key not in ("wall_density0_id", "wall_density0")}
+    assert len(sim.state()["wall_density0"]) == len(old["wall_scale"]) > 0
+    _core.Simulation.restore(2, settings, old, initial.domain, 1, initial.zones)
+    referenced = {**settings, "wall_density": "fluid_referenced"}
+    with pytest.raises(ValueError, match="kernel_sum"):
+        _core.Simulation.restore(2, referenced, old, initial.domain, 1, initial.zones)
 
 
 def test_the_particle_limit_stops_the_run_with_its_key(tmp_path) -> None:

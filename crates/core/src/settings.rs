@@ -101,6 +101,21 @@ pub struct WallContact {
     pub range: f64,
 }
 
+/// How a wall particle's density follows the fluid beside it (boundary/wall.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WallDensity {
+    /// rho_w = rho_w0 S_w / S_w0: the kernel sum relative to the initial layout's. The
+    /// wall's own particles are a fixed part of S_w, so a uniform compression of the fluid
+    /// raises rho_w by only the fluid's share of the sum.
+    #[default]
+    KernelSum,
+    /// The same sum with the wall's own particles counted at the Shepard density of the
+    /// fluid around the wall particle: rho_w = (rho_f A_w + rho_w0 B_w) / S_w0, with A_w the
+    /// wall part and B_w the fluid part of S_w. A uniformly compressed fluid then has the
+    /// wall at its own density, and a fluid particle pressed closer raises it as before.
+    FluidReferenced,
+}
+
 /// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DensityDiffusion {
@@ -207,6 +222,8 @@ pub struct PhysicsSettings {
     pub heat_conduction: Option<HeatConduction>,
     /// Beyond the paper: a contact force that keeps fluid out of walls.
     pub wall_contact: Option<WallContact>,
+    /// How wall particles take their density from the fluid (boundary/wall.rs).
+    pub wall_density: WallDensity,
     /// Beyond the paper: fluid particles shifted down the concentration gradient each step.
     pub particle_shifting: Option<ParticleShifting>,
     pub time_step: TimeStepControl,

@@ -55,6 +55,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         density_diffusion: None,
         heat_conduction: None,
         wall_contact: None,
+        wall_density: Default::default(),
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

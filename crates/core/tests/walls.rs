@@ -3,7 +3,7 @@
 
 mod common;
 
-use throughflow_core::settings::{KernelCorrection, PhysicalViscosity, ViscousForm};
+use throughflow_core::settings::{KernelCorrection, PhysicalViscosity, ViscousForm, WallDensity};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulation};
 
 const GAMMA: f64 = 1.4;
@@ -175,4 +175,54 @@ fn the_contact_force_turns_back_a_particle_thrown_at_the_wall() {
         "reached {with} with the contact force"
     );
     assert!(with > without + 0.2 * dx, "{with} vs {without}");
+}
+
+/// The wall's density beside a fluid compressed uniformly by `eps` after the wall took its
+/// reference (the fluid's rows pressed toward the surface y = 0 by 1 / (1 + eps), its
+/// density raised by (1 + eps) to match), as a fraction of the fluid's rise it falls short
+/// by: (rho_f - rho_w) / (rho_f - rho_0), for the wall row next to the fluid.
+fn wall_shortfall_after_compression(form: WallDensity, eps: f64) -> f64 {
+    let (particles, sbox) = channel(20, 10, 4, 0.0);
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.wall_density = form;
+    let mut sim = Simulation::new(particles, settings.clone(), sbox).unwrap();
+    sim.advance(1e-12, Some(1)).unwrap(); // the walls take their reference sums
+    let mut state = sim.state();
+    let p = &mut state.particles;
+    for i in 0..p.len() {
+        if p.kind[i] == ParticleKind::Fluid {
+            p.x[i][1] /= 1.0 + eps;
+            p.rho[i] *= 1.0 + eps;
+            p.p[i] *= 1.0 + eps;
+        }
+    }
+    let mut sim = Simulation::from_state(settings, sbox, Vec::new(), state).unwrap();
+    let t = sim.time();
+    sim.advance(t + 1e-12, Some(1)).unwrap();
+    let p = sim.particles();
+    let dx = 1.0 / 20.0;
+    let top: Vec<f64> = (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Wall && (p.x[i][1] + 0.5 * dx).abs() < 1e-9)
+        .map(|i| p.rho[i])
+        .collect();
+    assert_eq!(top.len(), 20);
+    let rho_w = top.iter().sum::<f64>() / top.len() as f64;
+    ((1.0 + eps) - rho_w) / eps
+}
+
+#[test]
+fn a_fluid_referenced_wall_keeps_the_density_of_a_uniformly_compressed_fluid() {
+    // A 1% compression (the front stagnation point of a cylinder at M = 0.14): the plain
+    // kernel sum's wall part is fixed, so the wall row follows only the fluid's share of it.
+    let plain = wall_shortfall_after_compression(WallDensity::KernelSum, 0.01);
+    let referenced = wall_shortfall_after_compression(WallDensity::FluidReferenced, 0.01);
+    assert!(
+        plain > 0.5,
+        "the plain kernel sum fell short by only {plain:.3} of the fluid's rise"
+    );
+    assert!(
+        referenced.abs() < 0.02,
+        "the fluid-referenced wall fell short by {referenced:.4} of the fluid's rise \
+         (plain sum: {plain:.3})"
+    );
 }

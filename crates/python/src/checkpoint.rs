@@ -147,6 +147,9 @@ pub fn state_to_dict<'py, const D: usize>(
     let (ids, scales): (Vec<u64>, Vec<f64>) = s.wall_density_scale.iter().copied().unzip();
     d.set_item("wall_scale_id", PyArray1::from_vec(py, ids))?;
     d.set_item("wall_scale", PyArray1::from_vec(py, scales))?;
+    let (ids, densities): (Vec<u64>, Vec<f64>) = s.wall_density0.iter().copied().unzip();
+    d.set_item("wall_density0_id", PyArray1::from_vec(py, ids))?;
+    d.set_item("wall_density0", PyArray1::from_vec(py, densities))?;
     let (ids, offsets): (Vec<u64>, Vec<[f64; D]>) = s.wall_mirror_offset.iter().copied().unzip();
     d.set_item("wall_mirror_id", PyArray1::from_vec(py, ids))?;
     d.set_item("wall_mirror_offset", vectors_to_numpy(py, &offsets)?)?;
@@ -249,6 +252,16 @@ pub fn state_from_dict<const D: usize>(d: &Bound<'_, PyDict>) -> PyResult<Simula
         .collect();
     let scale_ids: Vec<u64> = vec1(d, "wall_scale_id", None)?;
     let scales: Vec<f64> = vec1(d, "wall_scale", Some(scale_ids.len()))?;
+    // Checkpoints written before the wall's initial density was kept (2026-12-21) have
+    // none: a restart under `wall_density = "kernel_sum"` never reads it.
+    let (density0_ids, densities0): (Vec<u64>, Vec<f64>) = match d.get_item("wall_density0_id")? {
+        Some(_) => {
+            let ids: Vec<u64> = vec1(d, "wall_density0_id", None)?;
+            let values = vec1(d, "wall_density0", Some(ids.len()))?;
+            (ids, values)
+        }
+        None => (Vec::new(), Vec::new()),
+    };
     let mirror_ids: Vec<u64> = vec1(d, "wall_mirror_id", None)?;
     let offsets = rows::<D>(d, "wall_mirror_offset", Some(mirror_ids.len()))?;
     let limiter_name: String = item(d, "next_limiter")?.extract()?;
@@ -268,6 +281,7 @@ pub fn state_from_dict<const D: usize>(d: &Bound<'_, PyDict>) -> PyResult<Simula
         zone_conditions,
         budgets,
         wall_density_scale: scale_ids.into_iter().zip(scales).collect(),
+        wall_density0: density0_ids.into_iter().zip(densities0).collect(),
         wall_mirror_offset: mirror_ids.into_iter().zip(offsets).collect(),
         wall_force_gauge: item(d, "wall_force_gauge")?.extract()?,
         wall_force: force_from_rows(d, "wall_force")?,

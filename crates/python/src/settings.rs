@@ -8,7 +8,7 @@ use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
     ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, KernelCorrection,
     ParticleShifting, PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength,
-    StepScheme, TimeStepControl, ViscositySwitch, ViscousForm, WallContact,
+    StepScheme, TimeStepControl, ViscositySwitch, ViscousForm, WallContact, WallDensity,
 };
 
 /// The named option of a string key `dotted` (its last part in `d`): the first of
@@ -143,6 +143,15 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    // Absent: the kernel sum relative to the initial layout's (boundary/wall.rs).
+    let wall_density = choice(
+        d,
+        "wall_density",
+        &[
+            ("kernel_sum", WallDensity::KernelSum),
+            ("fluid_referenced", WallDensity::FluidReferenced),
+        ],
+    )?;
     let particle_shifting = optional_table(d, "particle_shifting")?
         .map(|t| -> PyResult<_> {
             Ok(ParticleShifting {
@@ -199,6 +208,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         density_diffusion,
         heat_conduction,
         wall_contact,
+        wall_density,
         particle_shifting,
         time_step,
         duct,

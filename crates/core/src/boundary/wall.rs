@@ -11,6 +11,16 @@
 //!   Hu & Adams 2012) let particles drift into the body at the rear of the cylinder, and a
 //!   wall density integrated by its own continuity sum (Crespo et al. 2007) drifted by up to
 //!   40% over 40 D/U on the curved surface and let them in too.
+//!   *The wall's own share.* About half of a surface wall particle's S_w comes from the
+//!   fixed wall particles, so when the fluid beside it is compressed uniformly (its density
+//!   up by eps, its spacing down to match) S_w rises by only the fluid's share of eps, and
+//!   the wall's pressure falls behind the fluid's by about half the fluid's gauge pressure
+//!   (0.6 q at the front stagnation point of a cylinder at M = 0.1): the fluid is drawn in
+//!   until its particles sit close enough to make up the rest. `WallDensity::
+//!   FluidReferenced` counts the wall's own part at the fluid's Shepard density instead,
+//!   rho_w = (rho_f A_w + rho_w0 B_w) / S_w0 (A_w: the wall part of S_w, B_w: the fluid
+//!   part), which is the fluid's density under a uniform compression and responds to an
+//!   approaching particle as the plain sum does.
 //! - **Internal energy**: the Shepard average of the fluid's, e_w = sum_f e_f W_wf /
 //!   sum_f W_wf (an adiabatic wall: no heat flux), so p_w = (gamma - 1) rho_w e_w.
 //! - **Velocity**: the wall particles keep the body's (zero) in the store, which continuity
@@ -35,6 +45,7 @@ use crate::correction::{rkpm_weights, RkpmSample};
 
 use crate::kernel::CubicSpline;
 use crate::particles::{ParticleKind, Particles};
+use crate::settings::WallDensity;
 use crate::vector::{norm, Vector};
 
 /// The velocity a wall particle shows the viscous terms and its internal energy.
@@ -133,25 +144,70 @@ fn velocity_at<const D: usize>(
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
-/// The kernel sum S_w = sum_b m_b W_wb (the particle itself and every neighbour, wall or
-/// fluid) of each wall particle; None for other particles.
+/// The parts of a wall particle's kernel sum S_w = sum_b m_b W_wb (the particle itself and
+/// every neighbour): over wall particles (itself included), and over the others (fluid and
+/// zone particles), with the others' volume sum for their Shepard density.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WallKernelSum {
+    /// S_w, summed in neighbour order (the parts below add up to it to round-off).
+    pub total: f64,
+    /// A_w = sum over wall particles of m_b W_wb (fixed while the walls are).
+    pub wall: f64,
+    /// B_w = sum over the fluid of m_b W_wb.
+    pub fluid_mass: f64,
+    /// sum over the fluid of (m_b / rho_b) W_wb.
+    pub fluid_volume: f64,
+}
+
+impl WallKernelSum {
+    /// The Shepard density of the fluid in the support, B_w / sum V_b W_wb (None without
+    /// fluid there).
+    pub fn fluid_density(&self) -> Option<f64> {
+        (self.fluid_volume > 0.0).then(|| self.fluid_mass / self.fluid_volume)
+    }
+
+    /// The wall particle's density (`WallDensity` says how), given its density rho_w0 in
+    /// the initial layout and scale = rho_w0 / S_w0.
+    pub fn density(&self, form: WallDensity, rho0: f64, scale: f64) -> f64 {
+        match (form, self.fluid_density()) {
+            (WallDensity::FluidReferenced, Some(rho_f)) => {
+                scale * (rho_f / rho0 * self.wall + self.fluid_mass)
+            }
+            _ => scale * self.total,
+        }
+    }
+}
+
+/// The kernel sum of each wall particle, in parts; None for other particles.
 pub fn wall_kernel_sums<const D: usize>(
     particles: &Particles<D>,
     neighbors: &NeighborList,
     sbox: &SearchBox<D>,
-) -> Vec<Option<f64>> {
+) -> Vec<Option<WallKernelSum>> {
     (0..particles.len())
         .into_par_iter()
         .map(|w| {
             if particles.kind[w] != ParticleKind::Wall {
                 return None;
             }
-            let mut sum = particles.m[w] * CubicSpline::<D>::value(0.0, particles.h[w]);
+            let own = particles.m[w] * CubicSpline::<D>::value(0.0, particles.h[w]);
+            let mut sum = WallKernelSum {
+                total: own,
+                wall: own,
+                ..Default::default()
+            };
             for &b in neighbors.neighbors(w) {
                 let b = b as usize;
                 let dx = sbox.displacement(&particles.x[w], &particles.x[b]);
                 let h = 0.5 * (particles.h[w] + particles.h[b]);
-                sum += particles.m[b] * CubicSpline::<D>::value(norm(&dx), h);
+                let mw = particles.m[b] * CubicSpline::<D>::value(norm(&dx), h);
+                sum.total += mw;
+                if particles.kind[b] == ParticleKind::Wall {
+                    sum.wall += mw;
+                } else {
+                    sum.fluid_mass += mw;
+                    sum.fluid_volume += mw / particles.rho[b];
+                }
             }
             Some(sum)
         })

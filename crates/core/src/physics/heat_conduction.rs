@@ -90,6 +90,7 @@ mod tests {
             density_diffusion: None,
             heat_conduction: Some(HeatConduction { conductivity }),
             wall_contact: None,
+            wall_density: Default::default(),
             particle_shifting: None,
             time_step: TimeStepControl::default(),
             duct: None,

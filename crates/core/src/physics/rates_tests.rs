@@ -10,6 +10,7 @@ use crate::particles::{ParticleInit, ParticleKind};
 use crate::settings::{
     ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, KernelCorrection,
     PhysicalViscosity, Repulsion, SmoothingLength, TimeStepControl, ViscositySwitch, WallContact,
+    WallDensity,
 };
 
 /// Every model on, the repulsion with `exponent`.
@@ -46,6 +47,7 @@ fn all_models(exponent: f64) -> PhysicsSettings {
             strength: 4.0,
             range: 0.9,
         }),
+        wall_density: WallDensity::KernelSum,
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

@@ -15,7 +15,7 @@ use crate::boundary::{Zone, ZoneBudget};
 use crate::error::SimError;
 use crate::integrate::TimeStepLimit;
 use crate::particles::Particles;
-use crate::settings::PhysicsSettings;
+use crate::settings::{PhysicsSettings, WallDensity};
 use crate::vector::Vector;
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
@@ -33,6 +33,8 @@ pub struct SimulationState<const D: usize> {
     pub budgets: Vec<ZoneBudget>,
     /// Wall density per unit kernel sum, by wall id, ascending ids.
     pub wall_density_scale: Vec<(u64, f64)>,
+    /// Wall density in the initial layout, by wall id, ascending ids.
+    pub wall_density0: Vec<(u64, f64)>,
     /// Wall mirror-point offsets, by wall id, ascending ids.
     pub wall_mirror_offset: Vec<(u64, Vector<D>)>,
     pub wall_force_gauge: f64,
@@ -69,6 +71,7 @@ impl<const D: usize> Simulation<D> {
                 .collect(),
             budgets: self.budgets.clone(),
             wall_density_scale: sorted_by_id(&self.wall_density_scale),
+            wall_density0: sorted_by_id(&self.wall_density0),
             wall_mirror_offset: sorted_by_id(&self.wall_mirror_offset),
             wall_force_gauge: self.wall_force_gauge,
             wall_force: self.wall_force,
@@ -119,6 +122,19 @@ impl<const D: usize> Simulation<D> {
                 "it holds {per_zone:?} zone velocities, conditions and budgets; the case has {nz} zones"
             )));
         }
+        // A checkpoint written before the walls' initial densities were kept has scales
+        // but no densities: the plain kernel sum needs only the scales.
+        if settings.wall_density == WallDensity::FluidReferenced
+            && state.wall_density0.len() != state.wall_density_scale.len()
+        {
+            return Err(invalid(format!(
+                "it holds {} wall densities of the initial layout for {} wall particles, and \
+                 physics.wall_density = \"fluid_referenced\" needs every one: restart with \
+                 the \"kernel_sum\" wall density it was run with",
+                state.wall_density0.len(),
+                state.wall_density_scale.len()
+            )));
+        }
         for (zone, values) in zones.iter_mut().zip(&state.zone_conditions) {
             zone.condition
                 .restore_evolving_state(values)
@@ -150,6 +166,7 @@ impl<const D: usize> Simulation<D> {
             area_slope: Vec::new(),
             zones,
             wall_density_scale: state.wall_density_scale.into_iter().collect(),
+            wall_density0: state.wall_density0.into_iter().collect(),
             wall_mirror_offset: state.wall_mirror_offset.into_iter().collect(),
             wall_viscous_velocity: Vec::new(),
             wall_force_gauge: state.wall_force_gauge,

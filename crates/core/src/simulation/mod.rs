@@ -72,6 +72,8 @@ pub struct Simulation<const D: usize> {
     /// Each wall particle's density per unit kernel sum, rho_0 / S_0 at its first evaluation
     /// (keyed by id: indices move when other particles are removed). See boundary/wall.rs.
     wall_density_scale: HashMap<u64, f64>,
+    /// Each wall particle's density rho_0 at its first evaluation, by id.
+    wall_density0: HashMap<u64, f64>,
     /// x_m - x_w: each wall particle's mirror point in the surface, by id (set-up given).
     wall_mirror_offset: HashMap<u64, [f64; D]>,
     /// The mirrored fluid velocity each wall particle shows the viscous terms (len n with
@@ -161,6 +163,7 @@ impl<const D: usize> Simulation<D> {
             area_slope: Vec::new(),
             has_walls,
             wall_density_scale: HashMap::new(),
+            wall_density0: HashMap::new(),
             wall_mirror_offset: HashMap::new(),
             wall_viscous_velocity: Vec::new(),
             wall_force_gauge: 0.0,
@@ -518,11 +521,13 @@ impl<const D: usize> Simulation<D> {
                 p.e[i] = s.e;
             }
             if let Some(sum) = sum {
+                let (rho, total) = (p.rho[i], sum.total);
                 let scale = *self
                     .wall_density_scale
                     .entry(p.id[i])
-                    .or_insert(p.rho[i] / sum);
-                p.rho[i] = scale * sum;
+                    .or_insert(rho / total);
+                let rho0 = *self.wall_density0.entry(p.id[i]).or_insert(rho);
+                p.rho[i] = sum.density(self.settings.wall_density, rho0, scale);
                 p.p[i] = gas.pressure(p.rho[i], p.e[i]);
                 p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
             }
