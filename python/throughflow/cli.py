@@ -1,4 +1,5 @@
-"""The ``throughflow`` command: ``run``, ``validate``, ``status``, ``animate`` and ``info``.
+"""The ``throughflow`` command: ``run``, ``validate``, ``status``, ``summarize``, ``animate``
+and ``info``.
 
 Exit codes: 0 success, 1 the simulation failed (or the core is not built), 2 bad input (case
 file, ``--set`` override or command line), 130 interrupted. Bad input is reported as the
@@ -209,6 +210,37 @@ def status_command(run_dir: Path, start: float | None, as_json: bool) -> None:
         return
     for line in status_lines(status):
         click.echo(line)
+
+
+@cli.command("summarize")
+@click.argument("run_dir", metavar="RUN", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--average-from", type=float, default=None,
+              help="The averaging window's start (setup.average_from; default the case's).")
+@click.option("--steady-span", type=float, default=None,
+              help="The span the steady criterion looks back over (setup.steady_span; "
+                   "default the case's).")
+@click.option("--until", type=float, default=None,
+              help="The last output time used (default: every recorded output).")
+@click.option("--write", is_flag=True,
+              help="Also write it to RUN/summary_stopped.json (beside, never over, "
+                   "summary.json).")
+def summarize_command(run_dir: Path, average_from: float | None, steady_span: float | None,
+                      until: float | None, write: bool) -> None:
+    """The summary of the run in RUN that stopped before its end (a signal, a crash), from
+    the outputs it recorded for its restart: the figures summary.json would hold, over the
+    window given here. A finished run has removed those records; its summary.json is its
+    summary."""
+    from throughflow.io.run_writer import write_json
+    from throughflow.stopped import STOPPED_SUMMARY_FILE, NotStopped, summarize_stopped
+
+    try:
+        summary = summarize_stopped(run_dir, average_from, steady_span, until)
+    except (NotStopped, ValueError, FileNotFoundError, CaseError) as error:
+        click.echo(f"error: {error}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    click.echo(json.dumps(summary, indent=2, default=str))
+    if write:
+        click.echo(f"wrote {write_json(run_dir / STOPPED_SUMMARY_FILE, summary)}", err=True)
 
 
 @cli.command("info")

@@ -30,6 +30,7 @@ Writes ``resolution.json`` and ``resolution.png`` next to this file (or ``--out-
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -44,6 +45,7 @@ from throughflow.case_schema.keys import toml_literal
 from throughflow.io.run_dir import load_run
 from throughflow.provenance import git_revision
 from throughflow.setups.cylinder_measures import figures_so_far
+from throughflow.stopped import STOPPED_SUMMARY_FILE
 
 HERE = Path(__file__).resolve().parent
 CASE = "cylinder_re100_graded"
@@ -81,10 +83,18 @@ def case_fixes(run: Any, case: dict[str, Any], free_setup_keys: tuple[str, ...])
 
 
 def load_finished(folder: Path) -> Any:
-    """The run in ``folder``; refused unless it finished."""
+    """The run in ``folder``; refused unless it finished, or stopped and was summarised by
+    ``throughflow summarize RUN --write`` (its ``summary_stopped.json`` stands in for
+    ``summary.json``, and the study's window must end by its last output)."""
     run = load_run(folder)
+    stopped = folder / STOPPED_SUMMARY_FILE
+    if not run.summary and stopped.exists():
+        summary = json.loads(stopped.read_text())
+        print(f"{folder}: stopped at t = {summary['t_end']:g}; using {stopped.name}")
+        run = dataclasses.replace(run, summary=summary)
     if not run.summary:
-        raise SystemExit(f"{folder} has no summary.json: the run did not finish")
+        raise SystemExit(f"{folder} has no summary.json: the run did not finish (a stopped "
+                         "run: throughflow summarize RUN --write)")
     if run.summary.get("failed"):
         raise SystemExit(f"{folder} failed at t = {run.summary.get('failure_time')}: "
                          "give finished runs only")

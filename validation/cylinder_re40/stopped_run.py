@@ -2,8 +2,9 @@
 
 A run stopped before ``time.end`` (SIGINT, SIGTERM, a crash) keeps a record of every output
 under ``DIR/checkpoints/records`` for its restart. This script feeds those records to the
-set-up's own ``summarize`` (the code that writes ``summary.json`` at the end of a run), with
-``setup.average_from`` and ``setup.steady_span`` set here, and prints the figures against
+set-up's own ``summarize`` (the code that writes ``summary.json`` at the end of a run;
+``throughflow summarize RUN`` prints the same), with ``setup.average_from`` and
+``setup.steady_span`` set here, and prints the figures against
 the reference (``run.py``'s ``compare``), and the time-mean cp the fluid particles carry in
 the first layers off the wall (``near_wall_cp``). With ``--out`` it writes them as JSON:
 the figures, the cp tables and their deviations from the reference, the layers.
@@ -23,9 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from throughflow.case import case_from_dict
-from throughflow.io.checkpoint import RECORD_DIR, checkpoint_dir, read_records
-from throughflow.runner import RunResult
+from throughflow.stopped import NotStopped, result_from_records
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -38,30 +37,7 @@ SCALARS = ("cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous", "cl_mean", "c
            "n_average_samples", "average_from")
 
 
-def result_from_records(folder: Path, average_from: float, steady_span: float,
-                        until: float | None) -> RunResult:
-    """A RunResult of the outputs recorded in ``folder`` (up to ``until``, D/U)."""
-    tables = json.loads((folder / "case.json").read_text())
-    tables["setup"]["average_from"] = average_from
-    tables["setup"]["steady_span"] = steady_span
-    case = case_from_dict(tables)
-    result = RunResult(case=case, out_dir=None, time=0.0, final={})
-    count = len(list((checkpoint_dir(folder) / RECORD_DIR).glob("record_*.npz")))
-    for row, core_diagnostics, fields in read_records(folder, count):
-        if until is not None and row["t"] > until + 1e-9:
-            break
-        result.diagnostics.append(row)
-        result.core_diagnostics.append(core_diagnostics)
-        result.snapshots.append((row["t"], fields))
-        result.time = row["t"]
-    if not result.snapshots:
-        raise SystemExit(f"no records in {checkpoint_dir(folder) / RECORD_DIR}: a finished run "
-                         f"removes them; use its summary.json")
-    result.final = result.snapshots[-1][1]
-    return result
-
-
-def near_wall_cp(result: RunResult, theta_deg: tuple[float, ...] = (0, 30, 60, 90, 120, 150, 180),
+def near_wall_cp(result: Any, theta_deg: tuple[float, ...] = (0, 30, 60, 90, 120, 150, 180),
                  layers: int = 4, half_width_deg: float = 4.0) -> dict[str, Any]:
     """The time-mean cp of the fluid particles by distance from the surface, in layers of
     one spacing, within ``half_width_deg`` of each theta (both halves), over the window:
@@ -104,7 +80,11 @@ def main() -> None:
     parser.add_argument("--until", type=float, default=None, help="last output used, D/U")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
-    result = result_from_records(args.run_dir, args.average_from, args.steady_span, args.until)
+    try:
+        result = result_from_records(args.run_dir, args.average_from, args.steady_span,
+                                     args.until)
+    except NotStopped as error:
+        raise SystemExit(str(error)) from None
     summary = result.case.setup_spec.summarize(result)
     figures: dict[str, Any] = {key: summary.get(key) for key in SCALARS}
     figures["t_last_output"] = result.time
