@@ -89,13 +89,24 @@ def test_summarize_on_the_command_line_writes_beside_the_summary(tmp_path) -> No
     assert printed == written and printed["average_from"] == 0.5
     assert not (tmp_path / "stopped" / "summary.json").exists()  # the run did not finish
 
-    # a window that starts after the last output is refused with the fix
-    late = subprocess.run(command[:-3] + ["--average-from", "100"], capture_output=True,
-                          text=True, timeout=300)
-    assert late.returncode == 2 and "--average-from" in late.stderr
+    # a window that starts after the last output, or ends before the first, is refused
+    # with the fix
+    for window, fix in ((["--average-from", "100"], "--average-from"),
+                        (["--until", "-1"], "--until")):
+        refused = subprocess.run(command[:-3] + window, capture_output=True, text=True,
+                                 timeout=300)
+        assert refused.returncode == 2 and fix in refused.stderr, refused.stderr
+        assert "Traceback" not in refused.stderr
 
 
-def test_a_finished_run_has_nothing_to_summarize(tmp_path) -> None:
+def test_a_finished_or_failed_run_has_nothing_to_summarize(tmp_path) -> None:
     run(cylinder(1.0), tmp_path / "finished", progress=False)
-    with pytest.raises(NotStopped, match="summary.json is its summary"):
+    with pytest.raises(NotStopped, match="finished: its summary.json is its summary"):
         summarize_stopped(tmp_path / "finished")
+    # a failed run keeps its records for a look at them, and has its summary
+    failed = tmp_path / "failed"
+    failed.mkdir()
+    (failed / "summary.json").write_text(json.dumps({"failed": True, "failure_time": 1.5,
+                                                     "error": "a particle left the box"}))
+    with pytest.raises(NotStopped, match="failed at t = 1.5"):
+        summarize_stopped(failed)

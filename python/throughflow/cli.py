@@ -231,11 +231,11 @@ def summarize_command(run_dir: Path, average_from: float | None, steady_span: fl
     window given here. A finished run has removed those records; its summary.json is its
     summary."""
     from throughflow.io.run_writer import write_json
-    from throughflow.stopped import STOPPED_SUMMARY_FILE, NotStopped, summarize_stopped
+    from throughflow.stopped import STOPPED_SUMMARY_FILE, SummaryError, summarize_stopped
 
     try:
         summary = summarize_stopped(run_dir, average_from, steady_span, until)
-    except (NotStopped, ValueError, FileNotFoundError, CaseError) as error:
+    except (SummaryError, FileNotFoundError, CaseError) as error:
         click.echo(f"error: {error}", err=True)
         sys.exit(EXIT_BAD_INPUT)
     click.echo(json.dumps(summary, indent=2, default=str))

@@ -26,8 +26,13 @@ from throughflow.runner import RunResult
 STOPPED_SUMMARY_FILE = "summary_stopped.json"
 
 
-class NotStopped(ValueError):
-    """The folder holds no stopped run's records (a finished run removes them)."""
+class SummaryError(ValueError):
+    """The stopped run's summary cannot be made as asked; the message says why and the fix."""
+
+
+class NotStopped(SummaryError):
+    """The folder holds no stopped run: it finished or failed (its summary.json says which),
+    or it recorded no output."""
 
 
 def result_from_records(folder: Path, average_from: float | None = None,
@@ -36,6 +41,11 @@ def result_from_records(folder: Path, average_from: float | None = None,
     """A RunResult of the outputs recorded in ``folder`` up to ``until`` (all if None), its
     case with ``setup.average_from`` and ``setup.steady_span`` replaced where given."""
     folder = Path(folder)
+    if (folder / SUMMARY_FILE).exists():
+        ended = json.loads((folder / SUMMARY_FILE).read_text())
+        how = (f"failed at t = {ended.get('failure_time')} ({ended.get('error')})"
+               if ended.get("failed") else "finished")
+        raise NotStopped(f"{folder} {how}: its summary.json is its summary")
     tables = json.loads((folder / CASE_JSON_FILE).read_text())
     for key, value in (("average_from", average_from), ("steady_span", steady_span)):
         if value is not None:
@@ -44,10 +54,11 @@ def result_from_records(folder: Path, average_from: float | None = None,
     records = checkpoint_dir(folder) / RECORD_DIR
     count = len(list(records.glob("record_*.npz")))
     if count == 0:
-        finished = (folder / SUMMARY_FILE).exists()
-        raise NotStopped(f"{records} holds no records: "
-                         + ("the run finished and removed them; its summary.json is its summary"
-                            if finished else "the run stopped before its first output"))
+        raise NotStopped(f"{records} holds no records: the run stopped before its first "
+                         "output, or ran with both checkpoint intervals at inf")
+    if not case.setup_spec.snapshot_fields:
+        raise SummaryError(f"the {case.setup.kind} set-up keeps no per-output arrays in its "
+                           "records, so its summary cannot be made from them")
     result = RunResult(case=case, out_dir=None, time=0.0, final={})
     for row, core_diagnostics, fields in read_records(folder, count):
         if until is not None and row["t"] > until + 1e-9:
@@ -56,8 +67,15 @@ def result_from_records(folder: Path, average_from: float | None = None,
         result.core_diagnostics.append(core_diagnostics)
         result.snapshots.append((row["t"], fields))
         result.time = row["t"]
+    if not result.snapshots:
+        raise SummaryError(f"--until {until:g} is before the first recorded output "
+                           f"(t = {records_first_time(folder):g})")
     result.final = result.snapshots[-1][1]
     return result
+
+
+def records_first_time(folder: Path) -> float:
+    return float(read_records(folder, 1)[0][0]["t"])
 
 
 def summarize_stopped(folder: Path, average_from: float | None = None,
@@ -70,9 +88,14 @@ def summarize_stopped(folder: Path, average_from: float | None = None,
     case = result.case
     start = getattr(case.setup, "average_from", None)
     if start is not None and result.time <= start:
-        raise ValueError(f"the last recorded output is at t = {result.time:g}, not after "
-                         f"setup.average_from = {start:g}: give an earlier --average-from")
-    figures = case.setup_spec.summarize(result)
+        raise SummaryError(f"the last output used is at t = {result.time:g}, not after "
+                           f"setup.average_from = {start:g}: give an earlier --average-from"
+                           + (" or a later --until" if until is not None else ""))
+    try:
+        figures = case.setup_spec.summarize(result)
+    except KeyError as missing:
+        raise SummaryError(f"the {case.setup.kind} set-up's summary needs the array "
+                           f"{missing}, which its records do not keep") from None
     last = result.diagnostics[-1]
     progress = read_progress(folder)
     return {

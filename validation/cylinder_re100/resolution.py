@@ -90,6 +90,11 @@ def load_finished(folder: Path) -> Any:
     stopped = folder / STOPPED_SUMMARY_FILE
     if not run.summary and stopped.exists():
         summary = json.loads(stopped.read_text())
+        last = float(run.diagnostics["t"][-1])
+        if last > summary["t_end"] + 1e-9:
+            raise SystemExit(f"{stopped} ends at t = {summary['t_end']:g}, but the run has "
+                             f"gone on to t = {last:g}: throughflow summarize {folder} --write "
+                             "again")
         print(f"{folder}: stopped at t = {summary['t_end']:g}; using {stopped.name}")
         run = dataclasses.replace(run, summary=summary)
     if not run.summary:
@@ -230,7 +235,7 @@ def main() -> None:
         print(f"{dx:6.3f} {run.summary['n_particles']:9d} {f['cd_mean']:7.3f} "
               f"{f['cd_pressure']:8.3f} {f['cd_repulsion']:8.3f} {f['cd_viscous']:8.3f} "
               f"{f['strouhal']:7.4f} {f['n_periods']:7d} {f['cl_amplitude']:7.3f} "
-              f"{run.summary['wall_seconds']:7.0f}")
+              f"{run.summary['wall_seconds'] or math.nan:7.0f}")
     sources = sorted({f["parts_from"] for f in figures})
     print("the parts of Cd from: " + "; ".join(sources))
     limits = {}

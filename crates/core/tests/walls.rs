@@ -101,12 +101,19 @@ fn gas_driven_into_a_wall_does_not_cross_it() {
 fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it() {
     // The wall's density follows its kernel sum relative to the initial layout, so a fluid
     // particle moving toward the wall meets a higher wall pressure: the restoring force the
-    // corrected pressure sum needs.
+    // corrected pressure sum needs. The same with the wall part at the fluid's density.
+    for form in [WallDensity::KernelSum, WallDensity::FluidReferenced] {
+        pressed_particle_raises_the_wall_under_it(form);
+    }
+}
+
+fn pressed_particle_raises_the_wall_under_it(form: WallDensity) {
     let (mut particles, sbox) = channel(20, 10, 4, 0.0);
     // the first fluid row, column 7, thrown at the wall at the sound speed (c = 1)
     let pushed = 4 * 20 + 7;
     particles.v[pushed] = [0.0, -1.0];
-    let settings = common::settings(KernelCorrection::BonetLok);
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.wall_density = form;
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     let p0 = sim.particles().p.clone();
     sim.advance(0.01, None).unwrap(); // it moves about 0.2 dx
@@ -118,18 +125,18 @@ fn a_fluid_particle_pressed_against_the_wall_raises_the_wall_pressure_under_it()
     // its density (the kernel sum) rose, not only its energy (the fluid's, averaged)
     assert!(
         p.rho[below] > 1.003,
-        "wall density under the particle {}",
+        "{form:?}: wall density under the particle {}",
         p.rho[below]
     );
     assert!(
         p.p[below] > p0[below0] * 1.005,
-        "wall pressure under the particle {} (was {})",
+        "{form:?}: wall pressure under the particle {} (was {})",
         p.p[below],
         p0[below0]
     );
     assert!(
         (p.p[far] / p0[far0] - 1.0).abs() < 1e-6,
-        "far wall changed: {}",
+        "{form:?}: far wall changed: {}",
         p.p[far]
     );
 }
@@ -217,11 +224,11 @@ fn a_fluid_referenced_wall_keeps_the_density_of_a_uniformly_compressed_fluid() {
     let plain = wall_shortfall_after_compression(WallDensity::KernelSum, 0.01);
     let referenced = wall_shortfall_after_compression(WallDensity::FluidReferenced, 0.01);
     assert!(
-        plain > 0.5,
-        "the plain kernel sum fell short by only {plain:.3} of the fluid's rise"
+        (0.6..0.72).contains(&plain),
+        "the plain kernel sum fell short by {plain:.3} of the fluid's rise (0.66 measured)"
     );
     assert!(
-        referenced.abs() < 0.02,
+        referenced.abs() < 0.015,
         "the fluid-referenced wall fell short by {referenced:.4} of the fluid's rise \
          (plain sum: {plain:.3})"
     );

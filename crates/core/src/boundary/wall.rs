@@ -13,9 +13,11 @@
 //!   40% over 40 D/U on the curved surface and let them in too.
 //!   *The wall's own share.* About half of a surface wall particle's S_w comes from the
 //!   fixed wall particles, so when the fluid beside it is compressed uniformly (its density
-//!   up by eps, its spacing down to match) S_w rises by only the fluid's share of eps, and
-//!   the wall's pressure falls behind the fluid's by about half the fluid's gauge pressure
-//!   (0.6 q at the front stagnation point of a cylinder at M = 0.1): the fluid is drawn in
+//!   up by eps, its spacing down to match) S_w rises by only the fluid's share: on a flat
+//!   wall at h = 2 dx the wall row's density follows 34% of the fluid's (tests/walls.rs).
+//!   With the fluid's internal energy (an isentropic compression raises it too) the wall's
+//!   pressure falls behind the fluid's by about half the fluid's gauge pressure (0.55 q at
+//!   the front stagnation point of a cylinder at M = 0.1, cp 1.18): the fluid is drawn in
 //!   until its particles sit close enough to make up the rest. `WallDensity::
 //!   FluidReferenced` counts the wall's own part at the fluid's Shepard density instead,
 //!   rho_w = (rho_f A_w + rho_w0 B_w) / S_w0 (A_w: the wall part of S_w, B_w: the fluid
@@ -167,11 +169,12 @@ impl WallKernelSum {
     }
 
     /// The wall particle's density (`WallDensity` says how), given its density rho_w0 in
-    /// the initial layout and scale = rho_w0 / S_w0.
-    pub fn density(&self, form: WallDensity, rho0: f64, scale: f64) -> f64 {
+    /// the initial layout and scale = rho_w0 / S_w0. (Under `FluidReferenced` it is rho_w0
+    /// in that layout only where the fluid around the wall has rho_w0 there too.)
+    pub fn density(&self, form: WallDensity, rho_w0: f64, scale: f64) -> f64 {
         match (form, self.fluid_density()) {
             (WallDensity::FluidReferenced, Some(rho_f)) => {
-                scale * (rho_f / rho0 * self.wall + self.fluid_mass)
+                scale * (rho_f / rho_w0 * self.wall + self.fluid_mass)
             }
             _ => scale * self.total,
         }

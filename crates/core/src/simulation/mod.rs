@@ -500,7 +500,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Wall particles take the energy and the (viscous) velocity extrapolated from the fluid
-    /// around them, and a density from their kernel sum relative to the initial layout's
+    /// around them, and a density from their kernel sum relative to the initial layout's,
+    /// with its wall part at the fluid's density under `WallDensity::FluidReferenced`
     /// (boundary/wall.rs).
     fn update_walls(&mut self) {
         let (ids, mirrors) = (&self.particles.id, &self.wall_mirror_offset);
@@ -521,13 +522,16 @@ impl<const D: usize> Simulation<D> {
                 p.e[i] = s.e;
             }
             if let Some(sum) = sum {
-                let (rho, total) = (p.rho[i], sum.total);
-                let scale = *self
-                    .wall_density_scale
-                    .entry(p.id[i])
-                    .or_insert(rho / total);
-                let rho0 = *self.wall_density0.entry(p.id[i]).or_insert(rho);
-                p.rho[i] = sum.density(self.settings.wall_density, rho0, scale);
+                let id = p.id[i];
+                let scale = *self.wall_density_scale.entry(id).or_insert_with(|| {
+                    // the first evaluation: the layout the wall's density is measured from
+                    self.wall_density0.insert(id, p.rho[i]);
+                    p.rho[i] / sum.total
+                });
+                // absent only after a checkpoint of an older version, which `from_state`
+                // restores under the plain sum alone (it never reads rho_w0)
+                let rho_w0 = self.wall_density0.get(&id).copied().unwrap_or(f64::NAN);
+                p.rho[i] = sum.density(self.settings.wall_density, rho_w0, scale);
                 p.p[i] = gas.pressure(p.rho[i], p.e[i]);
                 p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
             }
