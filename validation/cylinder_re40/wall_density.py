@@ -23,7 +23,6 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import h5py
 import numpy as np
 from throughflow.case import case_from_dict
 from throughflow.io.run_dir import load_run
@@ -44,16 +43,15 @@ class Snapshots:
         self.case, self.snapshots = case, snapshots
 
 
-def snapshots_in_window(folder: Path, start: float) -> list[tuple[float, dict[str, np.ndarray]]]:
-    """The run's HDF5 snapshots at t >= start: time and the fields near_wall_cp needs."""
+def snapshots_in_window(run: Any, start: float) -> list[tuple[float, dict[str, np.ndarray]]]:
+    """The run's snapshots at t >= start: time and the fields near_wall_cp needs."""
     out = []
-    for path in sorted((folder / "snapshots").glob("snap_*.h5")):
-        with h5py.File(path, "r") as f:
-            t = float(f.attrs["time"])
-            if t >= start - 1e-9:
-                out.append((t, {name: f[name][...] for name in ("kind", "x", "p")}))
+    for index in range(len(run.snapshots)):
+        snap = run.snapshot(index)
+        if snap.time >= start - 1e-9:
+            out.append((snap.time, {name: snap[name] for name in ("kind", "x", "p")}))
     if not out:
-        raise SystemExit(f"{folder}: no snapshot at t >= {start:g}; write snapshots in the "
+        raise SystemExit(f"{run.path}: no snapshot at t >= {start:g}; write snapshots in the "
                          "averaging window (output.snapshot_every)")
     return out
 
@@ -83,7 +81,7 @@ def study(label: str, folder: Path, ref: dict[str, Any]) -> dict[str, Any]:
         raise SystemExit(f"{folder} has no summary.json: give finished runs")
     case = case_from_dict(run.case)
     summary = run.summary
-    snapshots = snapshots_in_window(folder, float(summary["average_from"]))
+    snapshots = snapshots_in_window(run, float(summary["average_from"]))
     layers = near_wall_cp(Snapshots(case, snapshots))
     return {"label": label, "run": str(folder),
             "wall_density": case.physics.wall_density,
