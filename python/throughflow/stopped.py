@@ -60,7 +60,8 @@ def result_from_records(folder: Path, average_from: float | None = None,
         raise SummaryError(f"the {case.setup.kind} set-up keeps no per-output arrays in its "
                            "records, so its summary cannot be made from them")
     result = RunResult(case=case, out_dir=None, time=0.0, final={})
-    for row, core_diagnostics, fields in read_records(folder, count):
+    recorded = read_records(folder, count)
+    for row, core_diagnostics, fields in recorded:
         if until is not None and row["t"] > until + 1e-9:
             break
         result.diagnostics.append(row)
@@ -69,13 +70,9 @@ def result_from_records(folder: Path, average_from: float | None = None,
         result.time = row["t"]
     if not result.snapshots:
         raise SummaryError(f"--until {until:g} is before the first recorded output "
-                           f"(t = {records_first_time(folder):g})")
+                           f"(t = {recorded[0][0]['t']:g})")
     result.final = result.snapshots[-1][1]
     return result
-
-
-def records_first_time(folder: Path) -> float:
-    return float(read_records(folder, 1)[0][0]["t"])
 
 
 def summarize_stopped(folder: Path, average_from: float | None = None,
