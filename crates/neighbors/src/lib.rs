@@ -23,6 +23,7 @@ mod grid;
 mod neighbor_list;
 mod search;
 mod search_box;
+mod skin;
 mod validate;
 mod within;
 

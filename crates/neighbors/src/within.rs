@@ -29,7 +29,8 @@ impl<const D: usize> NeighborSearch<D> {
         if self.order.is_empty() {
             return;
         }
-        let Some(spans) = self.grid.spans_around_point(x, radius) else {
+        // Since a skin build the points may have left their cells by up to `drift`.
+        let Some(spans) = self.grid.spans_around_point(x, radius + self.drift) else {
             return;
         };
         let radius_sq = radius * radius;
