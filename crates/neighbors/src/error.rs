@@ -8,16 +8,6 @@ pub enum NeighborError {
     #[error("got {points} points but {radii} radii; pass exactly one radius per point")]
     LengthMismatch { points: usize, radii: usize },
 
-    /// `labels` and `points` have different lengths (`NeighborSearch::update_labelled`).
-    #[error("got {points} points but {labels} labels; pass exactly one label per point")]
-    LabelMismatch { points: usize, labels: usize },
-
-    /// A Verlet skin that is negative, NaN or infinite.
-    #[error(
-        "neighbour-search skin {skin} must be finite and >= 0 (a fraction of the radius, e.g. 0.2; 0 turns reuse off)"
-    )]
-    BadSkin { skin: f64 },
-
     /// Neighbour indices are stored as `u32` to halve the memory of the lists.
     #[error(
         "{count} points exceed the supported maximum of {max} (indices are u32); \

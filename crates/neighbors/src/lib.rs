@@ -23,7 +23,6 @@ mod grid;
 mod neighbor_list;
 mod search;
 mod search_box;
-mod skin;
 mod validate;
 mod within;
 

@@ -5,8 +5,7 @@ use rayon::prelude::*;
 
 use crate::chunk_worker::{Candidates, CellView};
 use crate::grid::Grid;
-use crate::skin::SkinBuild;
-use crate::validate::{validate_inputs, InputStats};
+use crate::validate::validate_inputs;
 use crate::{NeighborError, NeighborList, SearchBox};
 
 /// Points per parallel work item. Fixed, so the work split (and hence every buffer's
@@ -30,18 +29,8 @@ pub struct NeighborSearch<const D: usize> {
     sorted_radii: Vec<f64>,
     /// Cell id -> largest radius of its points (0 for an empty cell).
     cell_max_radius: Vec<f64>,
-    /// Largest radius the cells were built for (with a skin, the enlarged radii's).
-    pub(crate) max_radius: f64,
-    /// Largest radius of the points as last given (what `max_radius()` reports).
-    pub(crate) query_max_radius: f64,
-    /// How far any point may have moved since the cells were built (0 after a build):
-    /// `for_each_within` widens its scan of cells by this much.
-    pub(crate) drift: f64,
-    /// Verlet skin: lists are built for radii (1 + skin) r and re-filtered until a point
-    /// has moved too far (0: every update rebuilds; see skin.rs).
-    pub(crate) skin: f64,
-    /// The lists at the enlarged radii and what they were built from (skin > 0 only).
-    pub(crate) skin_build: Option<SkinBuild<D>>,
+    /// Largest radius of the last build.
+    max_radius: f64,
     /// Per chunk: the candidates of the cell being filled (the lists go to the output).
     scratch: Vec<Candidates<D>>,
     /// Some(r) when every radius of the last build was exactly r.
@@ -67,10 +56,6 @@ impl<const D: usize> NeighborSearch<D> {
             sorted_radii: Vec::new(),
             cell_max_radius: Vec::new(),
             max_radius: 0.0,
-            query_max_radius: 0.0,
-            drift: 0.0,
-            skin: 0.0,
-            skin_build: None,
             scratch: Vec::new(),
             uniform_radius: None,
         }
@@ -134,27 +119,11 @@ impl<const D: usize> NeighborSearch<D> {
             self.forget_build();
             return Ok(false);
         }
-        self.skin_build = None;
-        self.sort_validated(sbox, &stats, points, radii);
-        self.query_max_radius = stats.max_radius;
-        Ok(true)
-    }
-
-    /// Build the grid for validated, non-empty input (`stats` of `points` and `radii`) and
-    /// sort the points into cells.
-    pub(crate) fn sort_validated(
-        &mut self,
-        sbox: &SearchBox<D>,
-        stats: &InputStats<D>,
-        points: &[[f64; D]],
-        radii: &[f64],
-    ) {
-        self.sbox = *sbox;
-        self.grid = Grid::build(sbox, stats, points.len());
+        self.grid = Grid::build(sbox, &stats, points.len());
         self.uniform_radius = (stats.min_radius == stats.max_radius).then_some(stats.max_radius);
         self.max_radius = stats.max_radius;
-        self.drift = 0.0;
         self.sort_into_cells(points, radii);
+        Ok(true)
     }
 
     /// Number of points of the last successful build.
@@ -173,13 +142,11 @@ impl<const D: usize> NeighborSearch<D> {
         if self.order.is_empty() {
             0.0
         } else {
-            self.query_max_radius
+            self.max_radius
         }
     }
 
-    pub(crate) fn forget_build(&mut self) {
-        self.skin_build = None;
-        self.drift = 0.0;
+    fn forget_build(&mut self) {
         self.grid = Grid::single_cell();
         self.cell_of.clear();
         self.cell_start.clear();
@@ -247,7 +214,7 @@ impl<const D: usize> NeighborSearch<D> {
     /// Neighbour lists of every point, computed per chunk of cell-ordered points into the
     /// chunk buffers of `out`, which keeps them where they were written (no copy into
     /// particle order; see `NeighborList`).
-    pub(crate) fn collect_lists(&mut self, out: &mut NeighborList) {
+    fn collect_lists(&mut self, out: &mut NeighborList) {
         let n = self.order.len();
         let n_chunks = n.div_ceil(CHUNK);
         if self.scratch.len() < n_chunks {

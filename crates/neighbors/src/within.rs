@@ -29,8 +29,7 @@ impl<const D: usize> NeighborSearch<D> {
         if self.order.is_empty() {
             return;
         }
-        // Since a skin build the points may have left their cells by up to `drift`.
-        let Some(spans) = self.grid.spans_around_point(x, radius + self.drift) else {
+        let Some(spans) = self.grid.spans_around_point(x, radius) else {
             return;
         };
         let radius_sq = radius * radius;

@@ -195,17 +195,6 @@ impl PySimulation {
         dispatch!(&mut self.sim, s => s.set_max_particles(max)).map_err(to_py_err)
     }
 
-    /// The neighbour search's Verlet skin, a fraction of the support radius (0: a full
-    /// search every evaluation; the results are the same either way).
-    fn set_neighbor_skin(&mut self, skin: f64) -> PyResult<()> {
-        dispatch!(&mut self.sim, s => s.set_neighbor_skin(skin)).map_err(to_py_err)
-    }
-
-    /// (full neighbour searches, all searches) since built or restored.
-    fn neighbor_builds(&self) -> (u64, u64) {
-        dispatch!(&self.sim, s => s.neighbor_builds())
-    }
-
     #[getter]
     fn dim(&self) -> usize {
         match self.sim {

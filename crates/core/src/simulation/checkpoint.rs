@@ -180,8 +180,6 @@ impl<const D: usize> Simulation<D> {
             step_count: state.step_count,
             next_step: state.next_step,
             max_particles: state.max_particles,
-            neighbor_builds: 0,
-            neighbor_updates: 0,
             pass_times: super::PassTimes::default(),
         })
     }

@@ -99,9 +99,6 @@ pub struct Simulation<const D: usize> {
     next_step: TimeStepLimit,
     /// The particle count at which a run stops with `TooManyParticles` (None: no limit).
     max_particles: Option<usize>,
-    /// Full searches and all searches since built or restored (`neighbor_builds`).
-    neighbor_builds: u64,
-    neighbor_updates: u64,
     /// Wall-clock seconds per pass of the steps since construction (not state: not
     /// checkpointed).
     pass_times: PassTimes,
@@ -184,8 +181,6 @@ impl<const D: usize> Simulation<D> {
                 limiter: crate::integrate::time_step::Limiter::Maximum,
             },
             max_particles: None,
-            neighbor_builds: 0,
-            neighbor_updates: 0,
             pass_times: PassTimes::default(),
         };
         sim.update_state()?;
@@ -240,19 +235,6 @@ impl<const D: usize> Simulation<D> {
     pub fn set_max_particles(&mut self, max: Option<usize>) -> Result<(), SimError> {
         self.max_particles = max;
         self.check_particle_count()
-    }
-
-    /// The neighbour search's Verlet skin, a fraction of each particle's support radius
-    /// (0: a full search every evaluation). The lists stay exact, so the results do not
-    /// change with it, only the time and memory (throughflow_neighbors, skin.rs).
-    pub fn set_neighbor_skin(&mut self, skin: f64) -> Result<(), SimError> {
-        Ok(self.search.set_skin(skin)?)
-    }
-
-    /// Full neighbour searches and evaluations since this simulation was built or
-    /// restored: with a skin, the evaluations in between re-filtered the last build's lists.
-    pub fn neighbor_builds(&self) -> (u64, u64) {
-        (self.neighbor_builds, self.neighbor_updates)
     }
 
     /// The time integral of `wall_force` since the start.
@@ -444,15 +426,12 @@ impl<const D: usize> Simulation<D> {
     fn evaluate_rates(&mut self, last: bool) -> Result<(), SimError> {
         let clock = Instant::now();
         self.fill_radii();
-        let rebuilt = self.search.update_labelled(
+        self.search.update(
             &self.sbox,
             &self.particles.x,
             &self.radii,
-            &self.particles.id,
             &mut self.neighbors,
         )?;
-        self.neighbor_builds += u64::from(rebuilt);
-        self.neighbor_updates += 1;
         self.pass_times.book(Pass::NeighborSearch, clock);
         self.rates_at_current_positions(last);
         Ok(())
