@@ -29,6 +29,13 @@ _set_option = click.option(
     help="Override a case key, value as a TOML literal: --set time.end=0.1 (repeatable).")
 
 
+def _first_warning_state(result: Any) -> str | None:
+    """The failure note on the first time-step collapse a failed run warned of."""
+    from throughflow.run_warnings import first_state_note
+
+    return first_state_note(result.warnings, result.out_dir) if result is not None else None
+
+
 def _load(case_file: Path, overrides: list[str]) -> Case:
     try:
         return load_case(case_file, overrides)
@@ -117,6 +124,9 @@ def run_command(case_file: Path, out_dir: Path | None, restart_dir: Path | None,
     except _core.SimulationError as error:
         click.echo(f"error: the simulation of {case_file} failed: {error} (the outputs written "
                    f"before the failure are in {out_dir})", err=True)
+        early = _first_warning_state(getattr(error, "result", None))
+        if early is not None:
+            click.echo(f"note: {early}", err=True)
         sys.exit(EXIT_FAILED)
     except RunInterrupted as stop:
         where = f"stopped by {stop.signal_name} at t = {stop.time:g} (step {stop.step})"

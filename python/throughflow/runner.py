@@ -44,6 +44,7 @@ from throughflow.run_control import (
     check_same_case,
     comparable_case,
 )
+from throughflow.run_warnings import RunWarnings
 
 if TYPE_CHECKING:
     from throughflow import _core
@@ -76,6 +77,8 @@ class RunResult:
     failure_time: float | None = None  # the simulated time at which it stopped
     summary: dict[str, Any] = field(default_factory=dict)
     plots: list[Path] = field(default_factory=list)
+    # The core's early warnings (time-step collapses), oldest first (run_warnings.py).
+    warnings: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def failed(self) -> bool:
@@ -251,6 +254,9 @@ def run(
     else:
         sim = new_simulation(case, initial, thread_count or None)
     sim.set_max_particles(case.run.max_particles)
+    # inf: no watch (the core takes None)
+    sim.set_collapse_warning(case.run.collapse_warning
+                             if math.isfinite(case.run.collapse_warning) else None)
     runner_state = resume[1] if resume is not None else {}
 
     has_walls = bool(np.any(initial.kind == _core.kind_codes()["wall"]))
@@ -262,6 +268,8 @@ def run(
                            resume=runner_state.get("writer"))
     checkpoints = CheckpointPolicy(case, writer.path if writer is not None else None,
                                    runner_state.get("next_checkpoint_time"))
+    warnings = RunWarnings(writer.path if writer is not None else None,
+                           runner_state.get("warnings"))
     result = RunResult(case=case, out_dir=Path(out_dir) if out_dir is not None else None,
                        time=sim.time, final={})
     snapshot_attrs = {"case": case.case.name, "version": throughflow.__version__}
@@ -318,6 +326,7 @@ def run(
             "particle_steps": clock["particle_steps"],
             "pass_seconds": pass_seconds(),
             "perturbations_applied": applied["count"],
+            "warnings": warnings.entries,
             "wall_seconds": clock["earlier_wall_seconds"] + wallclock.perf_counter() - started})
 
     # The set-up's velocity changes during the run, in time order; a restart knows how
@@ -370,6 +379,7 @@ def run(
                     finally:
                         clock["solver_seconds"] += wallclock.perf_counter() - tick
                     clock["particle_steps"] += taken * n_particles
+                    warnings.take(sim)
                     bar.update(sim)
                     report("running")
                     if stop.signal_name is not None:
@@ -429,6 +439,7 @@ def run(
             "particle_steps_per_second": particle_steps / solver_seconds if solver_seconds else 0.0,
             "pass_seconds": pass_seconds(),
             "threads": sim.threads,
+            "warnings": warnings.entries,
             **({"restarted_from_step": resume[0]["step_count"]} if resume is not None else {}),
             "version": throughflow.__version__,
             "core_version": _core.version(),
@@ -448,6 +459,7 @@ def run(
     except BaseException as error:  # the summary or the plots broke, or Ctrl-C there
         report("stopped", f"{type(error).__name__} after the stepping: {error}")
         raise
+    result.warnings = warnings.entries
     if failure is not None and raise_on_failure:
         failure.result = result  # type: ignore[attr-defined]
         raise failure

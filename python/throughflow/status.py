@@ -27,6 +27,7 @@ from throughflow.io import run_dir
 from throughflow.io.checkpoint import newest_checkpoint
 from throughflow.io.progress import process_alive, read_progress
 from throughflow.io.run_dir import load_run, resolved_case_file, restart_command
+from throughflow.run_warnings import read_warnings_file
 
 # What figures_so_far says about its window rather than the flow.
 WINDOW_KEYS = ("from", "to", "outputs", "estimate")
@@ -49,6 +50,7 @@ class RunStatus:
     restart_command: str | None
     figures: dict[str, Any] = field(default_factory=dict)
     figures_error: str | None = None  # why there are no figures (a case that no longer loads)
+    warnings: list[dict[str, str]] = field(default_factory=list)  # warnings.csv's rows
 
     def to_json(self) -> dict[str, Any]:
         """Plain values, non-finite numbers as None (strict JSON has no NaN)."""
@@ -132,7 +134,8 @@ def run_status(folder: str | Path, start: float | None = None) -> RunStatus:
     status = RunStatus(path=folder, case_name=str(run.case.get("case", {}).get("name", "?")),
                        state=state, detail=detail, progress=progress, last_row=last_row,
                        checkpoint_step=step,
-                       restart_command=_restart_command(folder, state, detail, step))
+                       restart_command=_restart_command(folder, state, detail, step),
+                       warnings=read_warnings_file(folder))
     try:
         case = case_from_dict(run.case, source=str(resolved_case_file(folder)))
         status.figures = case.setup_spec.figures_so_far(case, run.diagnostics, start)
@@ -191,6 +194,12 @@ def status_lines(status: RunStatus) -> list[str]:
     elif status.last_row:
         lines.append(f"time       t = {status.last_row['t']:.6g} at the last output, step "
                      f"{int(status.last_row.get('step', 0))}")
+    if status.warnings:
+        first = status.warnings[0]
+        state = f", state in {first['state_file']}" if first.get("state_file") else ""
+        lines.append(f"warnings   {len(status.warnings)} time-step collapse(s), the first at "
+                     f"step {first['step']}, t = {float(first['time']):.6g}{state} "
+                     f"({run_dir.WARNINGS_FILE})")
     if status.checkpoint_step is not None:
         lines.append(f"checkpoint step {status.checkpoint_step}")
     if status.restart_command:

@@ -291,6 +291,7 @@ pub fn state_from_dict<const D: usize>(d: &Bound<'_, PyDict>) -> PyResult<Simula
         next_step: TimeStepLimit {
             dt: item(d, "next_dt")?.extract()?,
             limiter,
+            particle: None, // not checkpointed: only the collapse warning names it
         },
         max_particles: usize::try_from(max_particles).ok(),
     })

@@ -4,6 +4,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use throughflow_core::diagnostics::global_sums;
+use throughflow_core::error::ParticleReport;
+use throughflow_core::simulation::TimeStepCollapse;
 use throughflow_core::{SearchBox, SimError, Simulation};
 
 use crate::checkpoint::{state_from_dict, state_to_dict};
@@ -66,17 +68,7 @@ fn to_py_err(e: SimError) -> PyErr {
     Python::with_gil(|py| {
         let list = PyList::empty(py);
         for p in &particles {
-            let d = PyDict::new(py);
-            let fields: PyResult<()> = (|| {
-                d.set_item("index", p.index)?;
-                d.set_item("id", p.id)?;
-                d.set_item("kind", p.kind)?;
-                d.set_item("position", p.position.clone())?;
-                d.set_item("quantity", p.quantity)?;
-                d.set_item("value", p.value)?;
-                list.append(d)
-            })();
-            if fields.is_err() {
+            if report_dict(py, p).and_then(|d| list.append(d)).is_err() {
                 break;
             }
         }
@@ -84,6 +76,36 @@ fn to_py_err(e: SimError) -> PyErr {
         let _ = err.value(py).setattr("particles", list);
     });
     err
+}
+
+/// A particle the core names, as a dict: index, id, kind, position, quantity, value.
+fn report_dict<'py>(py: Python<'py>, p: &ParticleReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("index", p.index)?;
+    d.set_item("id", p.id)?;
+    d.set_item("kind", p.kind)?;
+    d.set_item("position", p.position.clone())?;
+    d.set_item("quantity", p.quantity)?;
+    d.set_item("value", p.value)?;
+    Ok(d)
+}
+
+/// A collapse warning as a dict: step, time, dt, largest_recent_dt, limiter, message, and
+/// particles (the one that set the step, then the density outlier, where known).
+fn collapse_dict<'py>(py: Python<'py>, w: &TimeStepCollapse) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("step", w.step)?;
+    d.set_item("time", w.time)?;
+    d.set_item("dt", w.dt)?;
+    d.set_item("largest_recent_dt", w.largest_recent)?;
+    d.set_item("limiter", w.limiter)?;
+    d.set_item("message", w.to_string())?;
+    let particles = PyList::empty(py);
+    for p in w.setter.iter().chain(&w.density_outlier) {
+        particles.append(report_dict(py, p)?)?;
+    }
+    d.set_item("particles", particles)?;
+    Ok(d)
 }
 
 #[pyclass(name = "Simulation", module = "throughflow._core")]
@@ -195,6 +217,13 @@ impl PySimulation {
         dispatch!(&mut self.sim, s => s.set_max_particles(max)).map_err(to_py_err)
     }
 
+    /// Warn (`take_warnings`) when the stable step falls below 1 / `factor` of its largest
+    /// over the last steps (None: no watch).
+    #[pyo3(signature = (factor=None))]
+    fn set_collapse_warning(&mut self, factor: Option<f64>) -> PyResult<()> {
+        dispatch!(&mut self.sim, s => s.set_collapse_warning(factor)).map_err(to_py_err)
+    }
+
     #[getter]
     fn dim(&self) -> usize {
         match self.sim {
@@ -272,6 +301,17 @@ impl PySimulation {
         let sim = &mut self.sim;
         py.allow_threads(|| pool.install(|| dispatch!(sim, s => s.advance(until, max_steps))))
             .map_err(to_py_err)
+    }
+
+    /// The time-step collapse warnings since the last call (each a dict, see
+    /// `collapse_dict`); `advance` returns after the step that raised one.
+    fn take_warnings<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let warnings = dispatch!(&mut self.sim, s => s.take_warnings());
+        let list = PyList::empty(py);
+        for w in &warnings {
+            list.append(collapse_dict(py, w)?)?;
+        }
+        Ok(list)
     }
 
     fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

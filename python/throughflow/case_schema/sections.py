@@ -260,3 +260,9 @@ class RunSettings(CaseModel):
         default=None, ge=1,
         description="the particle count at which the run stops with an error (none for no "
                     "limit)", examples=[1000000])
+    collapse_warning: float = Field(
+        default=4.0, gt=1, allow_inf_nan=True,
+        description="warn (and keep that state as warning_step<N>.vtu) when the stable step "
+        "falls below 1/this of its largest value over the last 100 steps, the first sign of "
+        "a slow blow-up; inf for no warning",
+        examples=[4.0])

@@ -9,6 +9,10 @@
     DIR/snapshots/snap_NNNNN.h5     particle arrays per snapshot
     DIR/paraview/snap_NNNNN.vtu     the same for ParaView, listed in DIR/paraview/particles.pvd
     DIR/plots/*.png                 the case's plots
+    DIR/warnings.csv                the time-step collapse warnings, if any
+                                    (DIR/warning_stepN.vtu: the state at the first three)
+    DIR/failed_particles.csv        a failed run's named particles (DIR/failed_state.vtu:
+                                    its failing state)
 """
 
 import json
@@ -32,6 +36,7 @@ SNAPSHOT_DIR = "snapshots"
 PARAVIEW_DIR = "paraview"
 PVD_FILE = "particles.pvd"
 PLOT_DIR = "plots"
+WARNINGS_FILE = "warnings.csv"
 
 
 @dataclass(frozen=True)

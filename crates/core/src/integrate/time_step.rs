@@ -45,17 +45,21 @@ impl Limiter {
 pub struct TimeStepLimit {
     pub dt: f64,
     pub limiter: Limiter,
+    /// The index of the particle whose bound it is (None for the `dt_max` cap, or when not
+    /// known, as after a restore).
+    pub particle: Option<usize>,
 }
 
 fn smaller(a: TimeStepLimit, b: TimeStepLimit) -> TimeStepLimit {
-    // Exact minimum with a tie-break on the limiter, so the result is independent of the
-    // order in which rayon combines partial results. NaN loses to any number and is caught
-    // by the blow-up check separately.
+    // Exact minimum with a tie-break on the limiter and then the particle, so the result is
+    // independent of the order in which rayon combines partial results. NaN loses to any
+    // number and is caught by the blow-up check separately.
+    let key = |l: &TimeStepLimit| (l.limiter, l.particle);
     match a.dt.total_cmp(&b.dt) {
         std::cmp::Ordering::Less => a,
         std::cmp::Ordering::Greater => b,
         std::cmp::Ordering::Equal => {
-            if a.limiter <= b.limiter {
+            if key(&a) <= key(&b) {
                 a
             } else {
                 b
@@ -73,6 +77,7 @@ pub fn stable_time_step<const D: usize>(
     let cap = TimeStepLimit {
         dt: ts.dt_max,
         limiter: Limiter::Maximum,
+        particle: None,
     };
     (0..particles.len())
         .into_par_iter()
@@ -87,6 +92,7 @@ pub fn stable_time_step<const D: usize>(
                     TimeStepLimit {
                         dt: ts.cfl * h / speed,
                         limiter: Limiter::Cfl,
+                        particle: Some(i),
                     },
                 );
             }
@@ -103,6 +109,7 @@ pub fn stable_time_step<const D: usize>(
                     TimeStepLimit {
                         dt: ts.viscous * h * h / nu,
                         limiter: Limiter::Viscous,
+                        particle: Some(i),
                     },
                 );
             }
@@ -113,6 +120,7 @@ pub fn stable_time_step<const D: usize>(
                     TimeStepLimit {
                         dt: ts.force * (h / accel).sqrt(),
                         limiter: Limiter::Force,
+                        particle: Some(i),
                     },
                 );
             }

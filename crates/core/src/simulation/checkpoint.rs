@@ -181,6 +181,9 @@ impl<const D: usize> Simulation<D> {
             next_step: state.next_step,
             max_particles: state.max_particles,
             pass_times: super::PassTimes::default(),
+            collapse_warning: None,
+            watch: super::TimeStepWatch::default(),
+            warnings: Vec::new(),
         })
     }
 }

@@ -17,8 +17,8 @@ const LOCAL_DENSITY_BLOW_UP: f64 = 3.0;
 /// density of its fluid neighbours in `neighbors`, with its density over that median; None
 /// without any fluid particle that has a fluid neighbour. The median, not the mean, so that
 /// a few blown-up neighbours do not make a sound particle beside them the finding. Only
-/// called once a step has failed.
-fn most_extreme_fluid_density<const D: usize>(
+/// called once a step has failed, or the time step collapsed (time_step_watch.rs).
+pub(super) fn most_extreme_fluid_density<const D: usize>(
     p: &Particles<D>,
     neighbors: &NeighborList,
 ) -> Option<(usize, f64)> {

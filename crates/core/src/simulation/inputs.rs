@@ -38,6 +38,22 @@ impl<const D: usize> Simulation<D> {
     }
     /// Stop with `TooManyParticles` when births take the store above `max` particles (None
     /// lifts the limit). An error now if the store already holds more.
+    /// Watch the stable step and warn when it falls below 1 / `factor` of its largest value
+    /// over the last steps (time_step_watch.rs); None: no watch. An error unless the factor
+    /// is finite and above 1.
+    pub fn set_collapse_warning(&mut self, factor: Option<f64>) -> Result<(), SimError> {
+        if let Some(f) = factor {
+            if !(f > 1.0 && f.is_finite()) {
+                return Err(SimError::InvalidInput(format!(
+                    "collapse_warning = {f}: the factor must be finite and above 1 (or none \
+                     for no warning)"
+                )));
+            }
+        }
+        self.collapse_warning = factor;
+        Ok(())
+    }
+
     /// Add `dv[i]` to the velocity of particle i (in the store's current order, as
     /// `particles()` gives it) where i is a fluid particle; other rows must be zero. A
     /// set-up's perturbation in the middle of a run (a shedding trigger) goes through here.

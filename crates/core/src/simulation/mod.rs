@@ -19,9 +19,11 @@ mod conditions;
 mod inputs;
 mod pass_times;
 mod reorder;
+mod time_step_watch;
 
 pub use checkpoint::SimulationState;
 pub use pass_times::{Pass, PassTimes};
+pub use time_step_watch::{TimeStepCollapse, TimeStepWatch, WINDOW_STEPS};
 
 use std::collections::HashMap;
 use std::time::Instant;
@@ -102,6 +104,13 @@ pub struct Simulation<const D: usize> {
     /// Wall-clock seconds per pass of the steps since construction (not state: not
     /// checkpointed).
     pass_times: PassTimes,
+    /// Warn when the stable step falls below 1 / this of its recent largest (None: no
+    /// watch; `set_collapse_warning`).
+    collapse_warning: Option<f64>,
+    /// The stable steps of the last steps, for the collapse warning (not state).
+    watch: TimeStepWatch,
+    /// Collapse warnings not yet taken by the caller (`take_warnings`).
+    warnings: Vec<TimeStepCollapse>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -179,9 +188,13 @@ impl<const D: usize> Simulation<D> {
             next_step: TimeStepLimit {
                 dt: f64::INFINITY,
                 limiter: crate::integrate::time_step::Limiter::Maximum,
+                particle: None,
             },
             max_particles: None,
             pass_times: PassTimes::default(),
+            collapse_warning: None,
+            watch: TimeStepWatch::default(),
+            warnings: Vec::new(),
         };
         sim.update_state()?;
         sim.evaluate_rates(true)?;
@@ -255,11 +268,21 @@ impl<const D: usize> Simulation<D> {
         self.next_step
     }
 
-    /// Advance until `time >= until` (the last step lands on it) or `max_steps` steps.
+    /// The collapse warnings raised since the last call, oldest first.
+    pub fn take_warnings(&mut self) -> Vec<TimeStepCollapse> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// Advance until `time >= until` (the last step lands on it) or `max_steps` steps, or
+    /// until a step raises a warning (`take_warnings`), so that the caller sees that state.
     /// Returns the number of steps taken.
     pub fn advance(&mut self, until: f64, max_steps: Option<u64>) -> Result<u64, SimError> {
         let mut taken = 0;
-        while self.time < until && max_steps.is_none_or(|m| taken < m) {
+        let warnings_before = self.warnings.len();
+        while self.time < until
+            && max_steps.is_none_or(|m| taken < m)
+            && self.warnings.len() == warnings_before
+        {
             let remaining = until - self.time;
             let dt = self.next_step.dt;
             if dt < self.settings.time_step.dt_min {
@@ -362,6 +385,15 @@ impl<const D: usize> Simulation<D> {
         }
         self.check_bounds()?;
         self.next_step = stable_time_step(&self.particles, &self.settings);
+        if let Some(factor) = self.collapse_warning {
+            if let Some(largest) = self
+                .watch
+                .observe(self.step_count, self.next_step.dt, factor)
+            {
+                let warning = self.time_step_collapse(largest);
+                self.warnings.push(warning);
+            }
+        }
         self.pass_times.book(Pass::ChecksAndTimeStep, clock);
         Ok(())
     }
