@@ -289,3 +289,40 @@ def test_largest_empty_circle_of_known_lattices():
     outside = np.hypot(pts[:, 0] - 1.0, pts[:, 1]) > 0.3
     hole = largest_empty_circle(pts[outside], ring_region, a)
     assert hole.radius < 1.5 * a
+
+
+# --- rings = "off_axis": no fluid particle on the symmetry line ---------------------------------
+
+
+@pytest.mark.parametrize(("dx", "graded"), [(0.11, False), (0.075, False), (0.11, True)])
+def test_off_axis_puts_no_fluid_particle_on_the_axis(dx, graded):
+    options = {"graded_y": graded_spacing(dx, 2 * dx, 1.5, 3.5)} if graded else {}
+    default = cylinder_particles(D, dx, *BOX, **options)
+    c = cylinder_particles(D, dx, *BOX, off_axis=True, **options)
+    # the alternating rings hold a particle at the rear stagnation point (and at the front
+    # when ring 0's count is even); off_axis none on the axis at all, the nearest at about
+    # half a spacing, as the lattice rows either side of it
+    at_stagnation = np.hypot(np.abs(default.fluid[:, 0]) - (R + 0.5 * dx), default.fluid[:, 1])
+    assert np.sum(at_stagnation < 1e-9) >= 1
+    assert np.abs(c.fluid[:, 1]).min() == pytest.approx(0.5 * dx, rel=0.05)
+    assert len(c.lattice_y) % 2 == 0
+    # and it is as good a packing: the issue's spacing and hole checks, symmetry, volume
+    nn = nearest_neighbour_distance(np.vstack([c.fluid, c.wall]), c.periodic_y)
+    assert nn.min() >= 0.7 * dx
+    d, _ = cKDTree(c.wall).query(c.fluid)
+    assert d.min() >= 0.9 * dx
+    hole = largest_empty_circle(c.fluid, c.region, dx)
+    assert hole.radius + hole.error_bound < 1.5 * dx
+    d, _ = cKDTree(c.fluid).query(c.fluid * [1.0, -1.0])
+    assert d.max() < 1e-9 * dx
+    assert c.fluid_volume.sum() == pytest.approx(c.region.area, rel=1e-10)
+    rings = c.fluid_kind == FLUID_RING
+    assert np.allclose(np.hypot(*c.fluid[rings].T), R + (c.fluid_ring[rings] + 0.5) * dx)
+
+
+def test_an_even_axis_has_no_cell_centre_at_the_middle():
+    ys, used = uniform_axis(-4.0, 4.0, 8.0 / 73, even=True)
+    assert len(ys) == 72 and np.abs(ys).min() == pytest.approx(0.5 * used)
+    ys, widths = graded_axis(-4.0, 4.0, graded_spacing(0.11, 0.33, 1.5, 3.0), even=True)
+    assert len(ys) % 2 == 0 and np.abs(ys).min() > 0.4 * 0.11
+    assert widths.sum() == pytest.approx(8.0)

@@ -109,10 +109,30 @@ def test_csv_has_the_header_and_full_precision(tmp_path: Path) -> None:
     with path.open() as file:
         header = next(csv.reader(file))
     assert header == ["t", "dt", "step", "n_particles", "mass", "momentum_x", "momentum_y",
-                      "kinetic_energy", "internal_energy", "total_energy"]
+                      "kinetic_energy", "internal_energy", "total_energy",
+                      "closest_fluid_pair_h", "close_fluid_pairs"]
     columns = read_series(path)
     assert columns["mass"][1] == 1 / 3  # no digits lost
     np.testing.assert_array_equal(columns["step"], [0, 7])
+
+
+def test_a_file_from_before_the_distribution_columns_is_continued_in_its_layout(
+        tmp_path: Path) -> None:
+    path = tmp_path / "diagnostics.csv"
+    with SeriesWriter(path, dim=2) as writer:
+        for step in (0, 7, 9):
+            writer.write(diagnostics_row(diagnostics(2), 0.1 * step, 1e-3, step, 2))
+    # the same file as an older version wrote it: without the two columns
+    older = [",".join(line.split(",")[:10]) for line in path.read_text().splitlines()]
+    path.write_text("\r\n".join(older) + "\r\n")
+    with SeriesWriter(path, dim=2, keep_rows=2) as writer:
+        writer.write(diagnostics_row(diagnostics(2), 1.2, 1e-3, 12, 2))
+    columns = read_series(path)
+    assert "closest_fluid_pair_h" not in columns
+    np.testing.assert_array_equal(columns["step"], [0, 7, 12])
+    with pytest.raises(ValueError, match="cannot be continued"):
+        path.write_text("t,dt,other\r\n1,2,3\r\n")
+        SeriesWriter(path, dim=2, keep_rows=1)
 
 
 def test_a_row_still_being_written_is_left_out(tmp_path: Path) -> None:

@@ -159,3 +159,10 @@ def test_status_json_is_machine_readable(tmp_path) -> None:
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["state"] == "finished"
+
+
+def test_the_clumped_pair_distance_is_the_cores():
+    from throughflow import _core
+    from throughflow.status import CLOSE_PAIR_IN_H
+
+    assert _core.CLOSE_PAIR_IN_H == CLOSE_PAIR_IN_H

@@ -107,6 +107,17 @@ def write_failure(out_dir: Path, arrays: dict[str, np.ndarray],
     write_vtu(out_dir / FAILED_STATE_FILE, arrays)
 
 
+def distribution_figures(rows: list[dict[str, float]]) -> dict[str, float | int | None]:
+    """The closest fluid pair (over mean h) and the most clumped pairs at any output
+    (io/series.py's distribution columns; None where no output holds them)."""
+    closest = [row["closest_fluid_pair_h"] for row in rows
+               if math.isfinite(row.get("closest_fluid_pair_h", math.nan))]
+    close = [int(row["close_fluid_pairs"]) for row in rows
+             if math.isfinite(row.get("closest_fluid_pair_h", math.nan))]
+    return {"closest_fluid_pair_h": min(closest) if closest else None,
+            "close_fluid_pairs_max": max(close) if close else None}
+
+
 def physics_settings(case: Case) -> dict[str, Any]:
     """The case's physics in the shape of ``_core.PhysicsSettings`` (None = term off)."""
     physics = case.physics
@@ -433,6 +444,7 @@ def run(
                if failure is not None else {}),
             "t_end": result.time,
             "n_particles": sim.n_particles,
+            **distribution_figures(result.diagnostics),
             "n_steps": sim.step_count,
             "wall_seconds": wall_seconds,
             "solver_seconds": solver_seconds,

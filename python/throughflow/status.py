@@ -29,6 +29,10 @@ from throughflow.io.progress import process_alive, read_progress
 from throughflow.io.run_dir import load_run, resolved_case_file, restart_command
 from throughflow.run_warnings import read_warnings_file
 
+# The clumped-pair distance of diagnostics.csv's close_fluid_pairs (the core's
+# CLOSE_PAIR_IN_H, crates/core/src/simulation/distribution.rs).
+CLOSE_PAIR_IN_H = 0.05
+
 # What figures_so_far says about its window rather than the flow.
 WINDOW_KEYS = ("from", "to", "outputs", "estimate")
 LIVE_STATES = ("starting", "running", "summarising")
@@ -194,6 +198,11 @@ def status_lines(status: RunStatus) -> list[str]:
     elif status.last_row:
         lines.append(f"time       t = {status.last_row['t']:.6g} at the last output, step "
                      f"{int(status.last_row.get('step', 0))}")
+    closest = status.last_row.get("closest_fluid_pair_h")
+    if closest is not None and math.isfinite(closest):
+        lines.append(f"spread     closest fluid pair {closest:.3g} h, "
+                     f"{int(status.last_row['close_fluid_pairs'])} pair(s) under "
+                     f"{CLOSE_PAIR_IN_H:g} h at the last output")
     if status.warnings:
         first = status.warnings[0]
         state = f", state in {first['state_file']}" if first.get("state_file") else ""

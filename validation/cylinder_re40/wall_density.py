@@ -95,6 +95,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("runs", nargs="+", help="LABEL=RUN_DIR, finished runs")
     parser.add_argument("--out", type=Path, default=None)
+    parser.add_argument("--what", default="Re = 40 cylinder: the plain kernel-sum wall density "
+                        "against the fluid-referenced one (physics.wall_density)",
+                        help="what the runs compare, for the JSON")
     args = parser.parse_args()
     ref = reference()
     rows = []
@@ -127,9 +130,7 @@ def main() -> None:
             print(f"   {theta:5.0f} deg: " + " ".join(f"{v:7.3f}" for v in values)
                   + f"   reference surface {surface:.3f}")
     if args.out is not None:
-        out = {"what": "Re = 40 cylinder: the plain kernel-sum wall density against the "
-                       "fluid-referenced one (physics.wall_density)",
-               "runs": rows, "git": git_revision(HERE.parents[1])}
+        out = {"what": args.what, "runs": rows, "git": git_revision(HERE.parents[1])}
         args.out.write_text(json.dumps(out, indent=1, default=float) + "\n")
         print(f"wrote {args.out}")
 

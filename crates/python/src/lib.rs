@@ -31,5 +31,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(kind_codes, m)?)?;
     m.add_class::<simulation::PySimulation>()?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    // The distance under which diagnostics.csv counts a fluid pair as clumped, in mean h.
+    m.add(
+        "CLOSE_PAIR_IN_H",
+        throughflow_core::simulation::CLOSE_PAIR_IN_H,
+    )?;
     Ok(())
 }

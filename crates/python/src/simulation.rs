@@ -378,6 +378,14 @@ impl PySimulation {
             d.set_item("internal_energy", sums.internal_energy)?;
             d.set_item("total_energy", sums.total_energy())?;
             d.set_item("domain_mass", sums.domain_mass)?;
+            // How evenly the fluid is spread (simulation/distribution.rs); NaN and 0 if its
+            // search failed.
+            let spread = s.particle_distribution();
+            d.set_item(
+                "closest_fluid_pair_h",
+                spread.map_or(f64::NAN, |x| x.closest_pair_in_h),
+            )?;
+            d.set_item("close_fluid_pairs", spread.map_or(0, |x| x.close_pairs))?;
             // The force on the wall particles at the end of the last step, by model, and its
             // time integral since the start (differences give interval-mean forces).
             d.set_item("wall_force", force_dict(py, &s.wall_force())?)?;

@@ -113,15 +113,18 @@ class CylinderParticles:
         return len(self.wall)
 
 
-def ring(radius: float, spacing: float, stagger: bool, min_chord: float = 0.8) -> np.ndarray:
+def ring(radius: float, spacing: float, stagger: bool, min_chord: float = 0.8,
+         even: bool = False) -> np.ndarray:
     """``n = round(2 pi radius / spacing)`` points equally spaced on a circle, at angles
     ``2 pi (i + o) / n`` with ``o = 1/2`` if ``stagger`` else 0 (mirror-symmetric about the x
     axis either way). On a small circle, where the chord ``2 r sin(pi / n)`` would fall below
     ``min_chord * spacing``, ``n`` is lowered until it does not; ``n = 1`` (a circle too small
-    for two points) gives one point at the centre."""
-    n = max(1, round(2.0 * math.pi * radius / spacing))
-    while n > 1 and 2.0 * radius * math.sin(math.pi / n) < min_chord * spacing:
-        n -= 1
+    for two points) gives one point at the centre. ``even`` rounds ``n`` to an even count
+    (lowered in twos): staggered, such a ring has no point on the x axis."""
+    step = 2 if even else 1
+    n = max(step, step * round(2.0 * math.pi * radius / (step * spacing)))
+    while n > step and 2.0 * radius * math.sin(math.pi / n) < min_chord * spacing:
+        n -= step
     if n == 1 or radius <= 0:
         return np.zeros((1, 2))
     theta = 2.0 * math.pi * (np.arange(n) + (0.5 if stagger else 0.0)) / n
@@ -146,6 +149,7 @@ def cylinder_particles(
     relax_range: float = 1.0,
     relax_iterations: int = 100,
     relax_step: float = 0.2,
+    off_axis: bool = False,
 ) -> CylinderParticles:
     """Wall and fluid particles for a cylinder of ``diameter`` at the origin in the box
     ``[x_min, x_max) x [y_min, y_max)``.
@@ -173,6 +177,13 @@ def cylinder_particles(
       relaxation (particles with ``|r - r_b| < relax_band dx`` move; pairs closer than
       ``relax_range dx`` repel; each step moves a particle by ``relax_step`` times the summed
       overlap, capped at ``0.1 dx``); ``relax_iterations = 0`` turns it off.
+    - ``off_axis``: no fluid ring has a particle on the x axis (every ring staggered, with
+      an even count, so the rings' nearest particles to the axis sit at about +-dx/2, as
+      the lattice rows then do: their count is made even, so that on a box symmetric about
+      y = 0 none lies on the axis; the wall rings alternate the other way round). By default the
+      unstaggered rings (0, 2, 4, ...) have one at each stagnation point, where the
+      mirror symmetry holds it: it cannot leave sideways, and those behind it on the axis
+      pile onto it.
     """
     D, dx = float(diameter), float(spacing)
     if not (D > 0 and dx > 0):
@@ -201,7 +212,7 @@ def cylinder_particles(
         if r < 0 and wall:  # a core thinner than dx/2 is left empty; the ring outside owns it
             wall_volume[-1] += math.pi * (R - k * dx) ** 2 / len(wall_volume[-1])
             break
-        pts = ring(max(r, 0.0), dx, stagger=(k % 2 == 0))
+        pts = ring(max(r, 0.0), dx, stagger=(k % 2 == (1 if off_axis else 0)))
         if len(pts) == 1:  # the centre: the rest of the disk
             vol = np.full(1, math.pi * (R - k * dx) ** 2)
         else:
@@ -221,7 +232,7 @@ def cylinder_particles(
     ring_pts, ring_vol, ring_idx = [], [], []
     for k in range(K):
         r = R + (k + 0.5) * dx
-        pts = ring(r, dx, stagger=(k % 2 == 1))
+        pts = ring(r, dx, stagger=off_axis or k % 2 == 1, even=off_axis)
         ring_pts.append(pts)
         ring_vol.append(np.full(len(pts), 2.0 * math.pi * r * dx / len(pts)))
         ring_idx.append(np.full(len(pts), k))
@@ -229,11 +240,11 @@ def cylinder_particles(
     # --- lattice -----------------------------------------------------------------------------
     xs, sx = uniform_axis(x_min, x_max, dx)
     if graded_y is None:
-        ys, sy = uniform_axis(y_min, y_max, dx)
+        ys, sy = uniform_axis(y_min, y_max, dx, even=off_axis)
         widths = np.full(len(ys), sy)
         spacing_y: float | None = sy
     else:
-        ys, widths = graded_axis(y_min, y_max, graded_y)
+        ys, widths = graded_axis(y_min, y_max, graded_y, even=off_axis)
         spacing_y = None
         near = np.abs(ys) <= reach
         if np.any(np.abs(widths[near] / dx - 1.0) > 0.05):

@@ -29,30 +29,41 @@ SpacingFunction = Callable[[np.ndarray], np.ndarray]
 # --------------------------------------------------------------------------------------------
 
 
-def uniform_axis(lo: float, hi: float, spacing: float) -> tuple[np.ndarray, float]:
+def _cells(length_in_cells: float, even: bool) -> int:
+    """The whole number of cells nearest to ``length_in_cells`` (with ``even``, the nearest
+    even one: on an axis symmetric about 0, an even count puts no cell centre at 0)."""
+    if even:
+        return max(2, 2 * round(0.5 * length_in_cells))
+    return max(1, round(length_in_cells))
+
+
+def uniform_axis(lo: float, hi: float, spacing: float,
+                 even: bool = False) -> tuple[np.ndarray, float]:
     """Cell-centred positions tiling ``[lo, hi)`` with the spacing nearest to ``spacing``.
 
     Returns ``(positions, spacing_used)`` with ``spacing_used = (hi - lo) / n`` and
-    ``n = max(1, round((hi - lo) / spacing))``; ``positions[i] = lo + (i + 1/2) spacing_used``.
+    ``n = max(1, round((hi - lo) / spacing))`` (the nearest even count with ``even``);
+    ``positions[i] = lo + (i + 1/2) spacing_used``.
     """
     if not hi > lo:
         raise ValueError(f"empty axis [{lo}, {hi})")
     if not spacing > 0:
         raise ValueError(f"spacing must be positive, got {spacing}")
-    n = max(1, round((hi - lo) / spacing))
+    n = _cells((hi - lo) / spacing, even)
     used = (hi - lo) / n
     return lo + (np.arange(n) + 0.5) * used, used
 
 
 def graded_axis(
-    lo: float, hi: float, spacing: SpacingFunction, samples: int = 20001
+    lo: float, hi: float, spacing: SpacingFunction, samples: int = 20001, even: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """Cell-centred positions on ``[lo, hi)`` whose local spacing follows ``spacing(y)``.
 
     The stretched coordinate ``xi(y) = int_lo^y dy' / s(y')`` is computed by the trapezoidal
     rule on ``samples`` points, ``n = round(xi(hi))`` cells of equal width in ``xi`` are laid
     down, and their centres and edges are mapped back to ``y``. The local spacing is therefore
-    ``s(y) * xi(hi) / n`` (``s`` scaled by at most ``1 +- 1/(2n)`` so the axis tiles exactly).
+    ``s(y) * xi(hi) / n`` (``s`` scaled by at most ``1 +- 1/(2n)`` so the axis tiles exactly;
+    with ``even``, ``n`` is the nearest even count and the scale at most ``1 +- 1/n``).
 
     Returns ``(positions, widths)``: the cell centres and the cell widths (which sum to
     ``hi - lo``). For a periodic axis ``s(lo)`` should equal ``s(hi)`` so the spacing is
@@ -66,7 +77,7 @@ def graded_axis(
         raise ValueError("the spacing function must return positive finite values, one per y")
     inv = 1.0 / s
     xi = np.concatenate([[0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(y))])
-    n = max(1, round(xi[-1]))
+    n = _cells(xi[-1], even)
     edges_xi = np.linspace(0.0, xi[-1], n + 1)
     centres_xi = 0.5 * (edges_xi[1:] + edges_xi[:-1])
     edges = np.interp(edges_xi, xi, y)

@@ -17,6 +17,10 @@ AXES = "xyz"
 ZONE_FIELDS = ("mass_through_face", "particles_through_face", "particles_born",
                "particles_removed", "particles_in_zone")
 
+# How evenly the fluid is spread (crates/core/src/simulation/distribution.rs): the closest
+# pair of fluid particles over their mean h, and the pairs closer than 0.05 h (clumped).
+DISTRIBUTION_COLUMNS = ("closest_fluid_pair_h", "close_fluid_pairs")
+
 # With walls: the force the fluid exerts on all wall particles at the output time,
 # "wall_force_<part>_<axis>", and that force integrated over every step since the start,
 # "wall_impulse_<part>_<axis>" (differences over an interval give its mean force exactly).
@@ -32,7 +36,7 @@ def diagnostics_columns(dim: int, zone_names: tuple[str, ...] = (),
                         walls: bool = False) -> list[str]:
     columns = ["t", "dt", "step", "n_particles", "mass",
                *(f"momentum_{axis}" for axis in AXES[:dim]),
-               "kinetic_energy", "internal_energy", "total_energy"]
+               "kinetic_energy", "internal_energy", "total_energy", *DISTRIBUTION_COLUMNS]
     if zone_names:
         columns.append("domain_mass")
         columns += [f"{name}.{field}" for name in zone_names for field in ZONE_FIELDS]
@@ -54,6 +58,8 @@ def diagnostics_row(
     row.update({f"momentum_{axis}": momentum[i] for i, axis in enumerate(AXES[:dim])})
     for name in ("kinetic_energy", "internal_energy", "total_energy"):
         row[name] = diagnostics[name]
+    for name in DISTRIBUTION_COLUMNS:  # a record from before these columns holds none
+        row[name] = diagnostics.get(name, float("nan"))
     zones = diagnostics.get("zones") or []
     if zones:
         row["domain_mass"] = diagnostics["domain_mass"]
@@ -84,9 +90,10 @@ class SeriesWriter:
         columns = diagnostics_columns(dim, zone_names, walls)
         self.rows = 0
         if keep_rows is not None:
-            self._keep_first_rows(keep_rows, columns)
+            columns = self._keep_first_rows(keep_rows, columns)
             self._file: TextIO = self.path.open("a", newline="", encoding="utf-8")
-            self._writer = csv.DictWriter(self._file, fieldnames=columns)
+            self._writer = csv.DictWriter(self._file, fieldnames=columns,
+                                          extrasaction="ignore")
             self.rows = keep_rows
             return
         self._file = self.path.open("w", newline="", encoding="utf-8")
@@ -94,15 +101,20 @@ class SeriesWriter:
         self._writer.writeheader()
         self._file.flush()
 
-    def _keep_first_rows(self, count: int, columns: list[str]) -> None:
+    def _keep_first_rows(self, count: int, columns: list[str]) -> list[str]:
+        """Cut the file to its header and first ``count`` rows; returns the columns to
+        write: the file's own, which may lack columns a newer version added (a run
+        continued across an upgrade keeps its file's layout)."""
         # Bytes, not text: the csv module ends rows with \r\n, which text reading would change.
         lines = self.path.read_bytes().splitlines(keepends=True) if self.path.exists() else []
         header = lines[0].decode("utf-8").rstrip("\r\n").split(",") if lines else []
-        if header != columns or len(lines) < count + 1:
+        older = [name for name in columns if name not in DISTRIBUTION_COLUMNS]
+        if header not in (columns, older) or len(lines) < count + 1:
             raise ValueError(f"{self.path} does not hold the {count} rows the checkpoint "
                              f"was taken after; it cannot be continued")
         with atomic_path(self.path) as temporary:
             temporary.write_bytes(b"".join(lines[:count + 1]))
+        return header
 
     def write(self, row: dict[str, float]) -> None:
         # repr keeps every digit of a float, so conservation can be judged from the CSV.

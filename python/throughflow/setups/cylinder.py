@@ -106,6 +106,13 @@ class CylinderParams(CaseModel):
         description='with "prescribed": the outlet particles\' density and velocity, their '
                     'own ("evolved", the paper) or RKPM-extrapolated from the interior',
         examples=["extrapolated"])
+    rings: Literal["alternating", "off_axis"] = Field(
+        default="alternating",
+        description='the fluid rings around the body: "alternating" (every other ring '
+                    'staggered; the unstaggered ones have a particle at each stagnation '
+                    'point, which the symmetry holds there) or "off_axis" (every ring '
+                    'staggered with an even count: none on the x axis)',
+        examples=["alternating"])
     wall_velocity: Literal["shepard", "mirror"] = Field(
         default="shepard",
         description='the fluid velocity the wall particles reflect in the viscous terms: '
@@ -209,15 +216,16 @@ def smoothing_length(params: CylinderParams) -> float:
 
 @cache
 def _particles(diameter: float, dx: float, x_min: float, x_max: float, half_width: float,
-               h: float, grading: tuple[float, float, float, float] | None) -> CylinderParticles:
+               h: float, grading: tuple[float, float, float, float] | None,
+               off_axis: bool) -> CylinderParticles:
     if grading is None:
         return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
-                                  smoothing_length=h, periodic_y=True)
+                                  smoothing_length=h, periodic_y=True, off_axis=off_axis)
     coarse, y_fine, y_coarse, period = grading
     return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
                               smoothing_length=h, periodic_y=True,
                               graded_y=graded_spacing(dx, coarse, y_fine, y_coarse),
-                              row_period=period)
+                              row_period=period, off_axis=off_axis)
 
 
 def particles(case: Case) -> CylinderParticles:
@@ -230,7 +238,7 @@ def particles(case: Case) -> CylinderParticles:
                    params.coarse_from * D, zone)
     return _particles(D, lattice_spacing(params), params.inflow_x * D - zone,
                       params.outflow_x * D + zone, 0.5 * params.width * D,
-                      smoothing_length(params), grading)
+                      smoothing_length(params), grading, params.rings == "off_axis")
 
 
 def fluid_smoothing_lengths(case: Case, body: CylinderParticles) -> np.ndarray:

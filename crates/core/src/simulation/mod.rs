@@ -16,12 +16,14 @@
 mod checkpoint;
 mod checks;
 mod conditions;
+mod distribution;
 mod inputs;
 mod pass_times;
 mod reorder;
 mod time_step_watch;
 
 pub use checkpoint::SimulationState;
+pub use distribution::{ParticleDistribution, CLOSE_PAIR_IN_H};
 pub use pass_times::{Pass, PassTimes};
 pub use time_step_watch::{TimeStepCollapse, TimeStepWatch, WINDOW_STEPS};
 

@@ -17,12 +17,9 @@
 
 use std::collections::VecDeque;
 
-use throughflow_neighbors::{NeighborList, NeighborSearch};
-
 use super::checks::most_extreme_fluid_density;
 use super::Simulation;
 use crate::error::ParticleReport;
-use crate::kernel::CubicSpline;
 
 /// The steps over which the largest stable step is the reference: short enough that a
 /// several-fold fall within a few tens of steps stands out against it. The watch compares
@@ -144,27 +141,6 @@ impl<const D: usize> Simulation<D> {
             setter,
             density_outlier,
         }
-    }
-
-    /// Neighbour lists of the particles as they are now, from a search of its own (so the
-    /// step's search, and with it the order of the step's sums, is untouched). None if the
-    /// search fails: the warning then names no outlier.
-    fn present_neighbor_lists(&self) -> Option<NeighborList> {
-        let mut positions = self.particles.x.clone();
-        for x in positions.iter_mut() {
-            self.sbox.wrap(x); // shifting may have moved a particle across a periodic side
-        }
-        let radii: Vec<f64> = self
-            .particles
-            .h
-            .iter()
-            .map(|&h| CubicSpline::<D>::support(h))
-            .collect();
-        let mut lists = NeighborList::default();
-        NeighborSearch::new()
-            .update(&self.sbox, &positions, &radii, &mut lists)
-            .ok()?;
-        Some(lists)
     }
 }
 
