@@ -87,3 +87,12 @@ def test_status_says_how_many_and_where_the_first_state_is(touchy_run):
                 if line.startswith("warnings"))
     assert f"{len(result.warnings)} time-step collapse(s)" in line
     assert f"step {first['step']}" in line and first["state_file"] in line
+
+
+def test_a_new_run_in_an_old_folder_drops_the_old_warnings(tmp_path):
+    (tmp_path / WARNINGS_FILE).write_text("step\n5\n")
+    (tmp_path / "warning_step000000005.vtu").write_text("stale")
+    result = run(load_case(SOD, ["output.plots=false"]), tmp_path, progress=False)
+    assert result.warnings == []
+    assert not (tmp_path / WARNINGS_FILE).exists()
+    assert list(tmp_path.glob("warning_step*.vtu")) == []

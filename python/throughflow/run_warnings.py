@@ -1,6 +1,6 @@
 """The core's early warnings during a run: the stable time step collapsing several-fold
-within ``WINDOW_STEPS`` steps (``crates/core/src/simulation/time_step_watch.rs``), the first
-sign of a blow-up that grows over many steps before the state checks stop the run.
+within ``WINDOW_STEPS`` steps (``crates/core/src/simulation/time_step_watch.rs``), a sign
+that a blow-up is growing before the state checks stop the run.
 
 Each warning is said on the terminal, listed in ``DIR/warnings.csv``, and for the first
 ``MAX_WARNING_STATES`` the whole state at that step is kept as
@@ -24,8 +24,11 @@ from throughflow.io.run_dir import WARNINGS_FILE
 MAX_WARNING_STATES = 3
 
 
+STATE_PREFIX = "warning_step"
+
+
 def warning_state_file(step: int) -> str:
-    return f"warning_step{step:09d}.vtu"
+    return f"{STATE_PREFIX}{step:09d}.vtu"
 
 
 class RunWarnings:
@@ -38,6 +41,21 @@ class RunWarnings:
     def __init__(self, out_dir: Path | None, earlier: list[dict[str, Any]] | None = None):
         self.out_dir = out_dir
         self.entries: list[dict[str, Any]] = list(earlier or [])
+        if out_dir is not None:
+            self._match_files()
+
+    def _match_files(self) -> None:
+        """Make the folder's warning files those of ``entries``: a restart drops what came
+        after its checkpoint, and a new run in an old folder what the old run left."""
+        assert self.out_dir is not None
+        kept = {entry["state_file"] for entry in self.entries if entry["state_file"]}
+        for path in self.out_dir.glob(f"{STATE_PREFIX}*.vtu"):
+            if path.name not in kept:
+                path.unlink()
+        if self.entries:
+            self.write_csv()
+        else:
+            (self.out_dir / WARNINGS_FILE).unlink(missing_ok=True)
 
     def take(self, sim: Any) -> None:
         """Record the warnings the core raised since the last call."""

@@ -5,9 +5,9 @@
 //! strains them for long (the pairing instability): the corrected pressure gradient does not
 //! push two particles apart at close range. The 32 D Re = 100 runs of
 //! validation/cylinder_re100 without particle shifting had pairs under a tenth of a spacing
-//! in their wake from t = 10 on, 40-110 of them from t = 40; one of those runs later blew up
-//! at such a spot. With shifting the closest pair stayed above 0.13 h. The figure is cheap
-//! to watch and comes long before any failure.
+//! from t = 10 on (3-7 of them, up to 109 at t = 40-50); one of those runs later blew up at
+//! such a spot in its wake. With shifting the closest pair stayed above 0.13 h. The figure
+//! is cheap to watch (a search per output) and comes long before any failure.
 
 use throughflow_neighbors::{NeighborList, NeighborSearch};
 

@@ -4,16 +4,18 @@
 //! density or an energy leaves its range, and by then it has wrecked the state of thousands
 //! of particles: the 32 D Re = 100 run of validation/cylinder_re100 failed 300 steps after a
 //! clump beside a void in its wake began to grow, with 1,462 fluid particles over 1.5 times
-//! the free stream's density. Its first sign in the run's figures was the stable step: it
-//! fell from 2.1e-3 to 3e-4 within the last 25 steps, while a sound run's step drifts by a
-//! few per cent over hundreds. So the watch compares each stable step with the largest of
-//! the last `WINDOW_STEPS`, and warns when it falls below 1 / `collapse_warning` of it. The
+//! the free stream's density. A sign any blow-up gives before that is the stable step
+//! falling several-fold within tens of steps, while a sound run's step drifts by a few per
+//! cent over hundreds. So the watch compares each stable step with the largest of the last
+//! `WINDOW_STEPS`, and warns when it falls below 1 / `collapse_warning` of it. (On that run
+//! the step held until late: the warning came 45 steps before the failure. The clumped
+//! pairs of distribution.rs showed its kind of trouble from t = 10 on.) The
 //! warning names the particle whose bound set the step and the fluid particle farthest from
 //! its neighbours' median density; `advance` returns after the step that raised it, so the
 //! caller can keep that state, in which the blow-up is still small enough to locate.
 //!
 //! The watch is not state: a checkpoint does not hold it, and a restored run compares only
-//! once it has seen `WINDOW_STEPS` steps again. It never changes the trajectory.
+//! once it has seen `2 WINDOW_STEPS` steps again. It never changes the trajectory.
 
 use std::collections::VecDeque;
 
