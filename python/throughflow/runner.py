@@ -110,12 +110,11 @@ def write_failure(out_dir: Path, arrays: dict[str, np.ndarray],
 def distribution_figures(rows: list[dict[str, float]]) -> dict[str, float | int | None]:
     """The closest fluid pair (over mean h) and the most clumped pairs at any output
     (io/series.py's distribution columns; None where no output holds them)."""
-    closest = [row["closest_fluid_pair_h"] for row in rows
-               if math.isfinite(row.get("closest_fluid_pair_h", math.nan))]
-    close = [int(row["close_fluid_pairs"]) for row in rows
-             if math.isfinite(row.get("closest_fluid_pair_h", math.nan))]
-    return {"closest_fluid_pair_h": min(closest) if closest else None,
-            "close_fluid_pairs_max": max(close) if close else None}
+    held = [row for row in rows if math.isfinite(row.get("closest_fluid_pair_h", math.nan))]
+    return {"closest_fluid_pair_h": min((row["closest_fluid_pair_h"] for row in held),
+                                        default=None),
+            "close_fluid_pairs_max": max((int(row["close_fluid_pairs"]) for row in held),
+                                         default=None)}
 
 
 def physics_settings(case: Case) -> dict[str, Any]:

@@ -25,7 +25,8 @@ mod time_step_watch;
 pub use checkpoint::SimulationState;
 pub use distribution::{ParticleDistribution, CLOSE_PAIR_IN_H};
 pub use pass_times::{Pass, PassTimes};
-pub use time_step_watch::{TimeStepCollapse, TimeStepWatch, WINDOW_STEPS};
+use time_step_watch::TimeStepWatch;
+pub use time_step_watch::{TimeStepCollapse, WINDOW_STEPS};
 
 use std::collections::HashMap;
 use std::time::Instant;
