@@ -147,6 +147,7 @@ def test_out_of_range_message_says_the_fix() -> None:
     ("time_step", "cfl", 1.5),
     ("time_step", "cfl", 0.0),
     ("physics", "kernel_correction", "bonet-lok"),
+    ("physics", "kernel", "wendland"),
     ("run", "threads", -1),
     ("output", "snapshot_every", 0),
     ("setup", "n_left", 2),

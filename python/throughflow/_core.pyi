@@ -77,6 +77,7 @@ class DuctAreaSettings(TypedDict):
 class PhysicsSettings(TypedDict):
     gamma: float
     gas_constant: float  # R in p = rho R T, e = R T / (gamma - 1)
+    kernel: str  # "cubic_spline" (absent) | "wendland_c2"
     kernel_correction: str  # "none" | "bonet_lok"
     # None (or absent): each particle keeps its h; a float k: h = k (m / rho)^(1/dim) each step
     adaptive_smoothing: float | None

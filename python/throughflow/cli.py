@@ -47,7 +47,7 @@ def _load(case_file: Path, overrides: list[str]) -> Case:
 def _describe(case: Case) -> list[str]:
     """A few lines saying what the resolved case will do."""
     physics = case.physics
-    terms = [f"kernel_correction {physics.kernel_correction}"]
+    terms = [f"kernel {physics.kernel}", f"kernel_correction {physics.kernel_correction}"]
     for name in ("artificial_viscosity", "physical_viscosity", "repulsion"):
         table = getattr(physics, name)
         if table is not None:

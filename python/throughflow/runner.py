@@ -124,6 +124,7 @@ def physics_settings(case: Case) -> dict[str, Any]:
     return {
         "gamma": case.gas.gamma,
         "gas_constant": case.gas.gas_constant,
+        "kernel": physics.kernel,
         "kernel_correction": physics.kernel_correction,
         "adaptive_smoothing": physics.adaptive_smoothing,
         "artificial_viscosity": physics.artificial_viscosity.model_dump()

@@ -44,9 +44,13 @@ VARIANTS = {
 }
 
 
-def settings(reynolds: float, zeta: float, shifting: float | None) -> dict[str, Any]:
+def settings(reynolds: float, zeta: float, shifting: float | None,
+             kernel: str = "cubic_spline", correction: str | None = None) -> dict[str, Any]:
     case = load_case(CASE, [])
     s = physics_settings(case)
+    s["kernel"] = kernel
+    if correction is not None:  # else the case's (Bonet-Lok)
+        s["kernel_correction"] = correction
     s["physical_viscosity"] = {"mu": 1.0 / reynolds}  # rho = U = L = 1
     s["repulsion"] = None if zeta == 0 else dict(s["repulsion"], zeta=zeta)
     s["particle_shifting"] = (None if shifting is None
@@ -62,7 +66,8 @@ def mode(x: np.ndarray) -> np.ndarray:
 
 
 def run(n: int, reynolds: float, variant: str, t_end: float, threads: int,
-        mach: float = 0.1) -> dict[str, Any]:
+        mach: float = 0.1, kernel: str = "cubic_spline",
+        correction: str | None = None) -> dict[str, Any]:
     zeta, shifting = VARIANTS[variant]
     gamma = 1.4
     dx = 1.0 / n
@@ -78,8 +83,9 @@ def run(n: int, reynolds: float, variant: str, t_end: float, threads: int,
         "kind": np.full(len(x), _core.kind_codes()["fluid"], np.uint8),
     }
     domain = {"lo": [0.0, 0.0], "hi": [1.0, 1.0], "periodic": [True, True]}
-    sim = _core.Simulation(2, settings(reynolds, zeta, shifting), particles, domain, threads, None)
-    times, amplitudes = [], []
+    sim = _core.Simulation(2, settings(reynolds, zeta, shifting, kernel, correction),
+                           particles, domain, threads, None)
+    times, amplitudes, closest, clumped = [], [], [], []
     start = time.perf_counter()
     failure = None
     for t in np.linspace(0.0, t_end, OUTPUTS):
@@ -93,13 +99,17 @@ def run(n: int, reynolds: float, variant: str, t_end: float, threads: int,
         phi = mode(arrays["x"])
         amplitudes.append(float((arrays["v"] * phi).sum() / (phi * phi).sum()))
         times.append(sim.time)
+        spread = sim.diagnostics()
+        closest.append(float(spread["closest_fluid_pair_h"]))
+        clumped.append(int(spread["close_fluid_pairs"]))
     exact = 8.0 * math.pi**2 / reynolds
     positive = [a > 0 for a in amplitudes]
     rate = None
     if failure is None and all(positive):
         rate = float(-np.polyfit(times, np.log(amplitudes), 1)[0])
-    return {"n": n, "reynolds": reynolds, "variant": variant, "zeta": zeta,
+    return {"n": n, "reynolds": reynolds, "variant": variant, "kernel": kernel, "zeta": zeta,
             "shifting": shifting, "t": times, "amplitude": amplitudes,
+            "closest_fluid_pair_h": closest, "close_fluid_pairs": clumped,
             "exact_rate": exact, "rate": rate,
             "rate_over_exact": None if rate is None else rate / exact,
             "failure": failure, "wall_seconds": time.perf_counter() - start}
@@ -108,9 +118,14 @@ def run(n: int, reynolds: float, variant: str, t_end: float, threads: int,
 def plot(results: list[dict[str, Any]], path: Path) -> None:
     fig, axes = plots.new_figure()
     ax = axes[0, 0]
+    # colour by size and variant, line style by kernel, so no two curves look alike
+    keys = sorted({(r["n"], r["variant"]) for r in results})
+    colours = {key: f"C{i % 10}" for i, key in enumerate(keys)}
+    styles = {"cubic_spline": "o-", "wendland_c2": "s--"}
     for r in results:
-        label = f"n = {r['n']}, {r['variant']}"
-        ax.semilogy(r["t"], np.maximum(r["amplitude"], 1e-6), "o-", ms=3, label=label)
+        label = f"n = {r['n']}, {r['variant']}, {r['kernel']}"
+        ax.semilogy(r["t"], np.maximum(r["amplitude"], 1e-6), styles[r["kernel"]], ms=3,
+                    color=colours[(r["n"], r["variant"])], label=label)
     t = np.linspace(0.0, max(max(r["t"]) for r in results), 50)
     re = results[0]["reynolds"]
     ax.semilogy(t, np.exp(-8.0 * math.pi**2 / re * t), "k--", label="exact")
@@ -128,17 +143,22 @@ def main() -> None:
     parser.add_argument("--reynolds", type=float, default=100.0)
     parser.add_argument("--t-end", type=float, default=1.0)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--kernels", nargs="+", choices=["cubic_spline", "wendland_c2"],
+                        default=["cubic_spline"], help="physics.kernel of each run")
     parser.add_argument("--out-dir", type=Path, default=Path(__file__).parent)
     args = parser.parse_args()
     results = []
     for n in args.sizes:
-        for variant in args.variants:
-            r = run(n, args.reynolds, variant, args.t_end, args.threads)
-            results.append(r)
-            shown = "failed" if r["rate"] is None else f"{r['rate_over_exact']:.3f}"
-            print(f"n = {n:4d}  {variant:9s}  decay rate / exact = {shown}"
-                  f"  ({r['wall_seconds']:.0f} s){'  ' + r['failure'] if r['failure'] else ''}",
-                  flush=True)
+        for kernel in args.kernels:
+            for variant in args.variants:
+                r = run(n, args.reynolds, variant, args.t_end, args.threads, kernel=kernel)
+                results.append(r)
+                shown = "failed" if r["rate"] is None else f"{r['rate_over_exact']:.3f}"
+                print(f"n = {n:4d}  {kernel:12s}  {variant:9s}  decay rate / exact = {shown}"
+                      f"  closest pair {min(r['closest_fluid_pair_h']):.3f} h,"
+                      f" at most {max(r['close_fluid_pairs'])} under 0.05 h"
+                      f"  ({r['wall_seconds']:.0f} s)"
+                      f"{'  ' + r['failure'] if r['failure'] else ''}", flush=True)
     args.out_dir.mkdir(parents=True, exist_ok=True)
     (args.out_dir / "results.json").write_text(json.dumps({
         "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),

@@ -3,6 +3,7 @@
 
 use crate::eos::IdealGas;
 use crate::error::SimError;
+pub use crate::kernel::Kernel;
 use crate::physics::duct::DuctArea;
 
 /// Consistency correction of the SPH operators.
@@ -211,6 +212,8 @@ impl Default for TimeStepControl {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhysicsSettings {
     pub gas: IdealGas,
+    /// The smoothing kernel of every SPH sum (the paper's cubic spline by default).
+    pub kernel: Kernel,
     pub kernel_correction: KernelCorrection,
     pub smoothing_length: SmoothingLength,
     pub artificial_viscosity: Option<ArtificialViscosity>,

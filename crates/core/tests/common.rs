@@ -47,6 +47,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
             gamma: 1.4,
             gas_constant: 1.0,
         },
+        kernel: Default::default(),
         kernel_correction: correction,
         smoothing_length: SmoothingLength::Fixed,
         artificial_viscosity: None,

@@ -4,7 +4,7 @@
 mod common;
 
 use throughflow_core::correction::{rkpm_weights, BonetLok, RkpmSample};
-use throughflow_core::kernel::CubicSpline;
+use throughflow_core::kernel::Kernel;
 use throughflow_core::physics::particle_factors::ParticleFactors;
 use throughflow_core::settings::KernelCorrection;
 use throughflow_core::vector::norm;
@@ -16,8 +16,17 @@ fn linear<const D: usize>(x: &[f64; D]) -> f64 {
     1.5 + (0..D).map(|k| g[k] * x[k]).sum::<f64>()
 }
 
-/// sum_b V_b (f_b - f_a) grad^ W~_ab must equal grad f at every particle, edges included.
+const KERNELS: [Kernel; 2] = [Kernel::CubicSpline, Kernel::WendlandC2];
+
+/// sum_b V_b (f_b - f_a) grad^ W~_ab must equal grad f at every particle, edges included,
+/// with either kernel.
 fn corrected_gradient_is_exact<const D: usize>(n: usize) {
+    for kernel in KERNELS {
+        corrected_gradient_is_exact_with::<D>(kernel, n);
+    }
+}
+
+fn corrected_gradient_is_exact_with<const D: usize>(kernel: Kernel, n: usize) {
     let dx = 0.1;
     let particles = common::jittered_lattice::<D>(n, dx, 0.3, 1.3, 7 + D as u64);
     let sbox = SearchBox::<D>::open();
@@ -29,6 +38,7 @@ fn corrected_gradient_is_exact<const D: usize>(n: usize) {
         &ParticleFactors::of(&particles),
         &list,
         &sbox,
+        kernel,
         |_| true,
     );
     assert_eq!(corr.singular_count, 0);
@@ -42,8 +52,8 @@ fn corrected_gradient_is_exact<const D: usize>(n: usize) {
             let d = sbox.displacement(&particles.x[a], &particles.x[b]);
             let r = norm(&d);
             let h = 0.5 * (particles.h[a] + particles.h[b]);
-            let raw = CubicSpline::<D>::gradient(&d, r, h);
-            let cg = corr.corrected_gradient(a, CubicSpline::<D>::value(r, h), &raw);
+            let raw = kernel.gradient::<D>(&d, r, h);
+            let cg = corr.corrected_gradient(a, kernel.value::<D>(r, h), &raw);
             let df = linear(&particles.x[b]) - fa;
             for k in 0..D {
                 grad[k] += particles.volume(b) * df * cg[k];
@@ -53,7 +63,10 @@ fn corrected_gradient_is_exact<const D: usize>(n: usize) {
             worst = worst.max((grad[k] - g[k]).abs());
         }
     }
-    assert!(worst < 1e-11, "D = {D}: worst gradient error {worst:e}");
+    assert!(
+        worst < 1e-11,
+        "{kernel:?}, D = {D}: worst gradient error {worst:e}"
+    );
 }
 
 #[test]
@@ -72,27 +85,34 @@ fn corrected_gradient_exact_for_linear_fields_3d() {
 }
 
 /// With the correction on, the momentum equation gives -grad p / rho exactly for a linear
-/// pressure at constant density (self term included), at the edges of the cloud too.
+/// pressure at constant density (self term included), at the edges of the cloud too, with
+/// either kernel.
 #[test]
 fn corrected_pressure_acceleration_is_exact_2d() {
+    for kernel in KERNELS {
+        corrected_pressure_acceleration_is_exact_with(kernel);
+    }
+}
+
+fn corrected_pressure_acceleration_is_exact_with(kernel: Kernel) {
     let mut particles = common::jittered_lattice::<2>(12, 0.1, 0.25, 1.5, 3);
     let gamma = 1.4;
     for i in 0..particles.len() {
         let p = 2.0 + 0.5 * particles.x[i][0] - 0.25 * particles.x[i][1];
         particles.e[i] = p / ((gamma - 1.0) * particles.rho[i]);
     }
-    let sim = Simulation::new(
-        particles,
-        common::settings(KernelCorrection::BonetLok),
-        SearchBox::open(),
-    )
-    .unwrap();
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.kernel = kernel;
+    let sim = Simulation::new(particles, settings, SearchBox::open()).unwrap();
     let mut worst: f64 = 0.0;
     for a in 0..sim.particles().len() {
         let dv = sim.particles().dv[a];
         worst = worst.max((dv[0] + 0.5).abs()).max((dv[1] - 0.25).abs());
     }
-    assert!(worst < 1e-10, "worst acceleration error {worst:e}");
+    assert!(
+        worst < 1e-10,
+        "{kernel:?}: worst acceleration error {worst:e}"
+    );
 }
 
 /// RKPM reproduces a linear field at a point outside a cloud that lies on one side of it

@@ -86,6 +86,7 @@ fn forces_with(
         &ParticleFactors::of(particles),
         &neighbors,
         &sbox,
+        settings.kernel,
         |i| kinds[i].has_rates(),
     );
     let factors = ParticleFactors::of(particles);

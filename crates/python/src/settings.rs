@@ -6,7 +6,7 @@ use pyo3::types::PyDict;
 use throughflow_core::eos::IdealGas;
 use throughflow_core::physics::duct::DuctArea;
 use throughflow_core::settings::{
-    ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, KernelCorrection,
+    ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, Kernel, KernelCorrection,
     ParticleShifting, PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength,
     StepScheme, TimeStepControl, ViscositySwitch, ViscousForm, WallContact, WallDensity,
 };
@@ -143,6 +143,15 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             })
         })
         .transpose()?;
+    // Absent: the paper's cubic spline.
+    let kernel = choice(
+        d,
+        "kernel",
+        &[
+            ("cubic_spline", Kernel::CubicSpline),
+            ("wendland_c2", Kernel::WendlandC2),
+        ],
+    )?;
     // Absent: the kernel sum relative to the initial layout's (boundary/wall.rs).
     let wall_density = choice(
         d,
@@ -200,6 +209,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             gamma: required(d, "gamma")?,
             gas_constant: required(d, "gas_constant")?,
         },
+        kernel,
         kernel_correction,
         smoothing_length,
         artificial_viscosity,

@@ -171,6 +171,13 @@ class ParticleShifting(CaseModel):
 class PhysicsSettings(CaseModel):
     """``[physics]``: which terms are on. An absent sub-table means that term is off."""
 
+    kernel: Literal["cubic_spline", "wendland_c2"] = Field(
+        default="cubic_spline",
+        description=('the smoothing kernel of every SPH sum, both of support 2h: '
+                     '"cubic_spline", the paper\'s, or "wendland_c2" (beyond the paper), whose '
+                     "positive Fourier transform leaves no pairing mode at any neighbour count "
+                     "(Dehnen & Aly 2012; crates/core/src/kernel/)"),
+        examples=["cubic_spline"])
     kernel_correction: Literal["none", "bonet_lok"] = Field(
         default="none", description='the kernel correction, "none" or "bonet_lok"',
         examples=["none"])

@@ -28,7 +28,7 @@ use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
 use crate::boundary::zone::Zone;
 use crate::correction::{rkpm_weights, RkpmSample};
-use crate::kernel::CubicSpline;
+use crate::kernel::{support, CubicSpline};
 use crate::particles::{ParticleKind, Particles};
 use crate::vector::{norm, Vector};
 
@@ -178,7 +178,7 @@ pub fn face_state<const D: usize>(
     let face = *face;
     // First with the particle's own h: the common case, a particle as fine as the interior
     // next to the face, and the cheapest query.
-    let own = CubicSpline::<D>::support(hi);
+    let own = support(hi);
     face_samples(interior, &face, own, |_| hi, scratch);
     let mut linear = fits_linear(scratch);
     // A fine particle beside a coarser interior (one carried across graded rows) sees only
@@ -223,7 +223,7 @@ fn face_samples<const D: usize>(
     let (samples, indices) = (&mut scratch.samples, &mut scratch.indices);
     search.for_each_within(face, reach, |b, _, distance| {
         let h = kernel_h(particles.h[b]);
-        if particles.kind[b] == ParticleKind::Fluid && distance < CubicSpline::<D>::support(h) {
+        if particles.kind[b] == ParticleKind::Fluid && distance < support(h) {
             samples.push(RkpmSample {
                 offset: sbox.displacement(&particles.x[b], face),
                 volume: particles.volume(b),
@@ -344,7 +344,7 @@ mod tests {
 
     fn extrapolate(p: &Particles<2>, i: usize) -> (Option<InteriorState<2>>, Support) {
         let sbox = SearchBox::open();
-        let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
+        let radii: Vec<f64> = p.h.iter().map(|&h| support(h)).collect();
         let mut search = NeighborSearch::new();
         let mut neighbors = NeighborList::default();
         search.update(&sbox, &p.x, &radii, &mut neighbors).unwrap();
@@ -421,7 +421,7 @@ mod tests {
         p.p.iter_mut().for_each(|p| *p = 71.4);
         let zone = outflow_zone();
         let sbox = SearchBox::open();
-        let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
+        let radii: Vec<f64> = p.h.iter().map(|&h| support(h)).collect();
         let mut search = NeighborSearch::new();
         let mut neighbors = NeighborList::default();
         search.update(&sbox, &p.x, &radii, &mut neighbors).unwrap();

@@ -45,7 +45,7 @@ use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
 use crate::correction::{rkpm_weights, RkpmSample};
 
-use crate::kernel::CubicSpline;
+use crate::kernel::{support, Kernel};
 use crate::particles::{ParticleKind, Particles};
 use crate::settings::WallDensity;
 use crate::vector::{norm, Vector};
@@ -66,6 +66,7 @@ pub fn wall_states<const D: usize, M>(
     neighbors: &NeighborList,
     search: &NeighborSearch<D>,
     sbox: &SearchBox<D>,
+    kernel: Kernel,
     mirror_offset: M,
 ) -> Vec<Option<WallState<D>>>
 where
@@ -86,7 +87,7 @@ where
                 }
                 let dx = sbox.displacement(&particles.x[w], &particles.x[f]);
                 let h = 0.5 * (particles.h[w] + particles.h[f]);
-                let weight = CubicSpline::<D>::value(norm(&dx), h);
+                let weight = kernel.value::<D>(norm(&dx), h);
                 sw += weight;
                 se += weight * particles.e[f];
                 for k in 0..D {
@@ -125,7 +126,7 @@ fn velocity_at<const D: usize>(
     let h = particles.h[w];
     let mut samples = Vec::new();
     let mut indices = Vec::new();
-    search.for_each_within(&point, CubicSpline::<D>::support(h), |b, _, _| {
+    search.for_each_within(&point, support(h), |b, _, _| {
         if particles.kind[b] == ParticleKind::Fluid {
             samples.push(RkpmSample {
                 offset: sbox.displacement(&particles.x[b], &point),
@@ -186,6 +187,7 @@ pub fn wall_kernel_sums<const D: usize>(
     particles: &Particles<D>,
     neighbors: &NeighborList,
     sbox: &SearchBox<D>,
+    kernel: Kernel,
 ) -> Vec<Option<WallKernelSum>> {
     (0..particles.len())
         .into_par_iter()
@@ -193,7 +195,7 @@ pub fn wall_kernel_sums<const D: usize>(
             if particles.kind[w] != ParticleKind::Wall {
                 return None;
             }
-            let own = particles.m[w] * CubicSpline::<D>::value(0.0, particles.h[w]);
+            let own = particles.m[w] * kernel.value::<D>(0.0, particles.h[w]);
             let mut sum = WallKernelSum {
                 total: own,
                 wall: own,
@@ -203,7 +205,7 @@ pub fn wall_kernel_sums<const D: usize>(
                 let b = b as usize;
                 let dx = sbox.displacement(&particles.x[w], &particles.x[b]);
                 let h = 0.5 * (particles.h[w] + particles.h[b]);
-                let mw = particles.m[b] * CubicSpline::<D>::value(norm(&dx), h);
+                let mw = particles.m[b] * kernel.value::<D>(norm(&dx), h);
                 sum.total += mw;
                 if particles.kind[b] == ParticleKind::Wall {
                     sum.wall += mw;

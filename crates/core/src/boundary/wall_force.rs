@@ -133,7 +133,7 @@ fn pair_force<const D: usize>(
     gauge: f64,
 ) -> WallForce<D> {
     let p = inputs.particles;
-    let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
+    let geometry = PairGeometry::of(inputs.settings.kernel, inputs.factors, inputs.sbox, a, b);
     let pair = pair_terms(inputs, a, b, &geometry, correction);
     let mass = p.m[a] * p.m[b];
     let gauged =

@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, SearchBox};
 
-use crate::kernel::CubicSpline;
+use crate::kernel::Kernel;
 use crate::particles::Particles;
 use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
@@ -150,6 +150,7 @@ impl<const D: usize> BonetLok<D> {
         factors: &ParticleFactors<D>,
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
+        kernel: Kernel,
         needed: F,
     ) where
         F: Fn(usize) -> bool + Sync,
@@ -159,10 +160,10 @@ impl<const D: usize> BonetLok<D> {
             .into_par_iter()
             .map(|a| {
                 if needed(a) {
-                    let mut sums = MomentSums::new(self_term::<D>(factors, a));
+                    let mut sums = MomentSums::new(self_term::<D>(kernel, factors, a));
                     for &b in neighbors.neighbors(a) {
                         let b = b as usize;
-                        let pair = PairGeometry::of(factors, sbox, a, b);
+                        let pair = PairGeometry::of(kernel, factors, sbox, a, b);
                         sums.add(factors[b].volume, &pair);
                     }
                     sums.finish()
@@ -239,6 +240,6 @@ impl<const D: usize> ParticleCorrection<D> {
 
 /// The self term of S_a: V_a W(0, h_a).
 #[inline]
-pub fn self_term<const D: usize>(factors: &ParticleFactors<D>, a: usize) -> f64 {
-    factors[a].volume * CubicSpline::<D>::value_from_inverse(0.0, factors[a].inverse_h)
+pub fn self_term<const D: usize>(kernel: Kernel, factors: &ParticleFactors<D>, a: usize) -> f64 {
+    factors[a].volume * kernel.value_from_inverse::<D>(0.0, factors[a].inverse_h)
 }

@@ -82,6 +82,7 @@ mod tests {
         }
         let settings = PhysicsSettings {
             gas,
+            kernel: Default::default(),
             kernel_correction: KernelCorrection::None,
             smoothing_length: SmoothingLength::Fixed,
             artificial_viscosity: None,

@@ -12,7 +12,7 @@
 
 use throughflow_neighbors::SearchBox;
 
-use crate::kernel::CubicSpline;
+use crate::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
 use crate::physics::particle_factors::ParticleFactors;
 use crate::vector::{dot, Vector};
 
@@ -128,6 +128,7 @@ impl<const D: usize> PairBatch<D> {
         a: usize,
         neighbors: &[u32],
         wall_viscous_velocity: Option<&[Vector<D>]>,
+        kernel: Kernel,
     ) {
         let n = neighbors.len();
         self.resize(n);
@@ -174,12 +175,16 @@ impl<const D: usize> PairBatch<D> {
             alpha_b[k] = fb.alpha;
             is_wall_b[k] = fb.is_wall;
         }
-        self.geometry(fa.h, fa.inverse_h);
+        // One loop per kernel, so that each is straight-line code.
+        match kernel {
+            Kernel::CubicSpline => self.geometry::<CubicSpline<D>>(fa.h, fa.inverse_h),
+            Kernel::WendlandC2 => self.geometry::<WendlandC2<D>>(fa.h, fa.inverse_h),
+        }
     }
 
     /// r, h_ab, 1/h_ab, W and grad W of every pair: `PairGeometry::of` column-wise, with
     /// `inverse_pair_h`'s rule (1/h_a when h_a = h_b) as a select.
-    fn geometry(&mut self, h_a: f64, inverse_h_a: f64) {
+    fn geometry<K: KernelShape<D>>(&mut self, h_a: f64, inverse_h_a: f64) {
         let n = self.len;
         let dx: [&[f64]; D] = std::array::from_fn(|i| &self.dx[i][..n]);
         let h_b = &self.h_b[..n];
@@ -201,7 +206,7 @@ impl<const D: usize> PairBatch<D> {
             } else {
                 2.0 / (h_a + hb)
             };
-            let (value, derivative) = CubicSpline::<D>::value_and_derivative(distance, ih);
+            let (value, derivative) = K::value_and_derivative(distance, ih);
             let scale = if distance > 0.0 {
                 derivative / distance
             } else {

@@ -5,7 +5,7 @@
 
 use throughflow_neighbors::SearchBox;
 
-use crate::kernel::CubicSpline;
+use crate::kernel::{gradient_from_derivative, Kernel};
 use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::vector::{norm_squared, Vector};
 
@@ -25,13 +25,19 @@ pub struct PairGeometry<const D: usize> {
 
 impl<const D: usize> PairGeometry<D> {
     #[inline(always)]
-    pub fn of(factors: &ParticleFactors<D>, sbox: &SearchBox<D>, a: usize, b: usize) -> Self {
+    pub fn of(
+        kernel: Kernel,
+        factors: &ParticleFactors<D>,
+        sbox: &SearchBox<D>,
+        a: usize,
+        b: usize,
+    ) -> Self {
         let (fa, fb) = (&factors[a], &factors[b]);
         let dx = sbox.displacement(&fa.x, &fb.x);
         let r_squared = norm_squared(&dx);
         let r = r_squared.sqrt();
         let inverse_h = inverse_pair_h(fa, fb);
-        let (w, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
+        let (w, dw) = kernel.value_and_derivative::<D>(r, inverse_h);
         Self {
             dx,
             r_squared,
@@ -39,7 +45,7 @@ impl<const D: usize> PairGeometry<D> {
             h: 0.5 * (fa.h + fb.h),
             inverse_h,
             w,
-            grad_w: CubicSpline::<D>::gradient_from_derivative(&dx, r, dw),
+            grad_w: gradient_from_derivative(&dx, r, dw),
         }
     }
 }

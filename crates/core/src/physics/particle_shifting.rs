@@ -36,7 +36,7 @@
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, SearchBox};
 
-use crate::kernel::CubicSpline;
+use crate::kernel::{gradient_from_derivative, Kernel};
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::{inverse_pair_h, ParticleFactors};
 use crate::physics::repulsion::local_spacing;
@@ -135,6 +135,7 @@ impl ParticleShifting {
         factors: &ParticleFactors<D>,
         neighbors: &NeighborList,
         sbox: &SearchBox<D>,
+        kernel: Kernel,
         dt: f64,
     ) -> Vec<Shift<D>> {
         // the largest fluid speed (a max: the same for any thread count)
@@ -171,8 +172,8 @@ impl ParticleShifting {
                     let dx = sbox.displacement(&particles.x[a], &particles.x[b]);
                     let r = norm(&dx);
                     let inverse_h = inverse_pair_h(&factors[a], &factors[b]);
-                    let (_, dw) = CubicSpline::<D>::value_and_derivative(r, inverse_h);
-                    let grad = CubicSpline::<D>::gradient_from_derivative(&dx, r, dw);
+                    let (_, dw) = kernel.value_and_derivative::<D>(r, inverse_h);
+                    let grad = gradient_from_derivative(&dx, r, dw);
                     for k in 0..D {
                         grad_c[k] += volume[b] * grad[k];
                     }
@@ -269,7 +270,7 @@ mod tests {
     }
 
     fn neighbor_list(p: &Particles<2>, sbox: &SearchBox<2>) -> NeighborList {
-        let radii: Vec<f64> = p.h.iter().map(|&h| CubicSpline::<2>::support(h)).collect();
+        let radii: Vec<f64> = p.h.iter().map(|&h| crate::kernel::support(h)).collect();
         let mut list = NeighborList::default();
         NeighborSearch::new()
             .update(sbox, &p.x, &radii, &mut list)
@@ -282,7 +283,7 @@ mod tests {
         let shifter = shifting(0.2, false, ShiftSpeed::Largest);
         let mut factors = ParticleFactors::default();
         factors.update(p);
-        shifter.shifts(p, &factors, &list, sbox, 0.001)
+        shifter.shifts(p, &factors, &list, sbox, Kernel::CubicSpline, 0.001)
     }
 
     #[test]
@@ -303,14 +304,14 @@ mod tests {
             let list = neighbor_list(p, &sbox);
             let c: Vec<f64> = (0..p.len())
                 .map(|a| {
-                    p.volume(a) * CubicSpline::<2>::value(0.0, p.h[a])
+                    p.volume(a) * Kernel::CubicSpline.value::<2>(0.0, p.h[a])
                         + list
                             .neighbors(a)
                             .iter()
                             .map(|&b| {
                                 let b = b as usize;
                                 let r = norm(&sbox.displacement(&p.x[a], &p.x[b]));
-                                p.volume(b) * CubicSpline::<2>::value(r, p.h[a])
+                                p.volume(b) * Kernel::CubicSpline.value::<2>(r, p.h[a])
                             })
                             .sum::<f64>()
                 })
@@ -346,7 +347,7 @@ mod tests {
         factors.update(&p);
         let with = |speed| {
             let shifter = shifting(0.2, false, speed);
-            shifter.shifts(&p, &factors, &list, &sbox, 0.001)
+            shifter.shifts(&p, &factors, &list, &sbox, Kernel::CubicSpline, 0.001)
         };
         let (largest, own) = (with(ShiftSpeed::Largest), with(ShiftSpeed::Own));
         for a in 0..p.len() {
@@ -371,7 +372,7 @@ mod tests {
         let mut factors = ParticleFactors::default();
         factors.update(&p);
         let worst = shifter
-            .shifts(&p, &factors, &list, &sbox, 10.0)
+            .shifts(&p, &factors, &list, &sbox, Kernel::CubicSpline, 10.0)
             .iter()
             .map(|s| norm(&s.dx))
             .fold(0.0, f64::max);
@@ -402,7 +403,7 @@ mod tests {
         let shifter = shifting(0.2, true, ShiftSpeed::Largest);
         let mut factors = ParticleFactors::default();
         factors.update(&p);
-        let shifts = shifter.shifts(&p, &factors, &list, &sbox, 0.01);
+        let shifts = shifter.shifts(&p, &factors, &list, &sbox, Kernel::CubicSpline, 0.01);
         apply_shifts(&mut p, &shifts);
         let mut worst: f64 = 0.0;
         let mut moved: f64 = 0.0;

@@ -9,13 +9,14 @@
 //! what `pair_terms` adds for it.
 
 use crate::correction::bonet_lok::Correction;
+use crate::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::physics::pair_batch::PairBatch;
 use crate::physics::particle_factors::ParticleFactor;
 use crate::physics::pressure::pressure_factor;
 use crate::physics::rates::{Rate, RateInputs};
 use crate::physics::repulsion::kernel_ratio;
-use crate::settings::{PhysicalViscosity, ViscousForm};
+use crate::settings::{PhysicalViscosity, Repulsion, ViscousForm};
 use crate::vector::{dot, Vector};
 
 /// Per-pair terms of one particle (column k for its k-th neighbour).
@@ -179,23 +180,10 @@ impl<const D: usize> TermColumns<D> {
         let (h, rho_b, c_b) = (&batch.h[..n], &batch.rho_b[..n], &batch.c_b[..n]);
         let (du_dot_dx, inverse_softened) = (&self.du_dot_dx[..n], &self.inverse_softened[..n]);
         if let Some(rep) = settings.repulsion {
-            let (w, inverse_h, spacing_b) =
-                (&batch.w[..n], &batch.inverse_h[..n], &batch.spacing_b[..n]);
             let pressure = &mut self.pressure[..n];
-            // (two loops: with the exponent's branch inside, the vector loop would call
-            // powf for every pair)
-            if rep.exponent == 1.0 {
-                for k in 0..n {
-                    let spacing = 0.5 * (fa.spacing + spacing_b[k]);
-                    let ratio = kernel_ratio::<D>(w[k], inverse_h[k], spacing);
-                    pressure[k] *= 1.0 + rep.zeta * ratio;
-                }
-            } else {
-                for k in 0..n {
-                    let spacing = 0.5 * (fa.spacing + spacing_b[k]);
-                    let ratio = kernel_ratio::<D>(w[k], inverse_h[k], spacing);
-                    pressure[k] *= 1.0 + rep.zeta * ratio.powf(rep.exponent);
-                }
+            match settings.kernel {
+                Kernel::CubicSpline => repulsion::<D, CubicSpline<D>>(rep, fa, batch, pressure),
+                Kernel::WendlandC2 => repulsion::<D, WendlandC2<D>>(rep, fa, batch, pressure),
             }
         }
         let artificial = &mut self.artificial[..n];
@@ -453,4 +441,30 @@ fn along_velocity_difference<const D: usize>(
         .settings
         .physical_viscosity
         .filter(|visc| visc.form == ViscousForm::AlongVelocityDifference)
+}
+
+/// The repulsive term (physics/repulsion.rs) into the pressure factors, one loop per kernel
+/// and exponent case: with the exponent's branch inside, the vector loop would call powf
+/// for every pair.
+fn repulsion<const D: usize, K: KernelShape<D>>(
+    rep: Repulsion,
+    fa: &ParticleFactor<D>,
+    batch: &PairBatch<D>,
+    pressure: &mut [f64],
+) {
+    let n = pressure.len();
+    let (w, inverse_h, spacing_b) = (&batch.w[..n], &batch.inverse_h[..n], &batch.spacing_b[..n]);
+    if rep.exponent == 1.0 {
+        for k in 0..n {
+            let spacing = 0.5 * (fa.spacing + spacing_b[k]);
+            let ratio = kernel_ratio::<D, K>(w[k], inverse_h[k], spacing);
+            pressure[k] *= 1.0 + rep.zeta * ratio;
+        }
+    } else {
+        for k in 0..n {
+            let spacing = 0.5 * (fa.spacing + spacing_b[k]);
+            let ratio = kernel_ratio::<D, K>(w[k], inverse_h[k], spacing);
+            pressure[k] *= 1.0 + rep.zeta * ratio.powf(rep.exponent);
+        }
+    }
 }

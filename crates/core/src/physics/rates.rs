@@ -16,7 +16,6 @@ use throughflow_neighbors::{NeighborList, SearchBox};
 
 use crate::correction::bonet_lok::{self_term, Correction, MomentSums, ParticleCorrection};
 use crate::correction::BonetLok;
-use crate::kernel::CubicSpline;
 use crate::particles::Particles;
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
 use crate::physics::pair_batch::PairBatch;
@@ -163,6 +162,7 @@ impl<const D: usize> PairScratch<D> {
             a,
             inputs.neighbors.neighbors(a),
             inputs.wall_viscous_velocity,
+            inputs.settings.kernel,
         );
     }
 }
@@ -173,7 +173,7 @@ fn moment_sums<const D: usize>(
     a: usize,
     pairs: &PairBatch<D>,
 ) -> MomentSums<D> {
-    let mut sums = MomentSums::new(self_term::<D>(inputs.factors, a));
+    let mut sums = MomentSums::new(self_term::<D>(inputs.settings.kernel, inputs.factors, a));
     for k in 0..pairs.len() {
         let grad_w: Vector<D> = std::array::from_fn(|i| pairs.grad_w[i][k]);
         let dx: Vector<D> = std::array::from_fn(|i| pairs.dx[i][k]);
@@ -197,7 +197,9 @@ fn rate_of<const D: usize>(
     // Self term of the corrected gradient: grad^ W~_aa != 0 and the pressure sum needs it
     // for first-order consistency (sum_b V_b grad^ W~_ab = 0 only with b = a included).
     if let Some(corr) = correction {
-        let w0 = CubicSpline::<D>::value_from_inverse(0.0, inputs.factors[a].inverse_h);
+        let w0 = settings
+            .kernel
+            .value_from_inverse::<D>(0.0, inputs.factors[a].inverse_h);
         let g = corr.gradient(w0, &[0.0; D]);
         let factor = 2.0 * inputs.factors[a].pressure_half;
         for k in 0..D {
@@ -318,7 +320,7 @@ pub(crate) fn pair_terms<const D: usize>(
     let mut pressure = plain_pressure;
     if let Some(rep) = settings.repulsion {
         let spacing = 0.5 * (fa.spacing + fb.spacing);
-        pressure *= 1.0 + rep.relative_strength_from::<D>(w, inverse_h, spacing);
+        pressure *= 1.0 + rep.relative_strength_from::<D>(settings.kernel, w, inverse_h, spacing);
     }
     let artificial = settings.artificial_viscosity.map_or(0.0, |av| {
         let strength = 0.5 * (fa.alpha + fb.alpha) / av.alpha;

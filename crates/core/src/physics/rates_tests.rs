@@ -20,6 +20,7 @@ fn all_models(exponent: f64) -> PhysicsSettings {
             gamma: 1.4,
             gas_constant: 1.0,
         },
+        kernel: Default::default(),
         kernel_correction: KernelCorrection::BonetLok,
         smoothing_length: SmoothingLength::Fixed,
         artificial_viscosity: Some(ArtificialViscosity {
@@ -121,7 +122,10 @@ fn scalar_rate(inputs: &RateInputs<'_, 2>, a: usize, corr: Option<&Correction<2>
     let p = inputs.particles;
     let mut rate = Rate::<2>::default();
     if let Some(corr) = corr {
-        let w0 = CubicSpline::<2>::value_from_inverse(0.0, inputs.factors[a].inverse_h);
+        let w0 = inputs
+            .settings
+            .kernel
+            .value_from_inverse::<2>(0.0, inputs.factors[a].inverse_h);
         let g = corr.gradient(w0, &[0.0; 2]);
         let factor = 2.0 * inputs.factors[a].pressure_half;
         for k in 0..2 {
@@ -131,7 +135,7 @@ fn scalar_rate(inputs: &RateInputs<'_, 2>, a: usize, corr: Option<&Correction<2>
     let (mut conducted, mut diffused) = (0.0, 0.0);
     for &b in inputs.neighbors.neighbors(a) {
         let b = b as usize;
-        let geometry = PairGeometry::of(inputs.factors, inputs.sbox, a, b);
+        let geometry = PairGeometry::of(inputs.settings.kernel, inputs.factors, inputs.sbox, a, b);
         let pair = pair_terms(inputs, a, b, &geometry, corr);
         let mb = inputs.factors[b].m;
         rate.drho +=

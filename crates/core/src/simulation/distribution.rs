@@ -12,7 +12,7 @@
 use throughflow_neighbors::{NeighborList, NeighborSearch};
 
 use super::Simulation;
-use crate::kernel::CubicSpline;
+use crate::kernel::support;
 use crate::particles::ParticleKind;
 
 /// A pair of fluid particles closer than this many (mean) smoothing lengths is counted as
@@ -68,12 +68,7 @@ impl<const D: usize> Simulation<D> {
         for x in positions.iter_mut() {
             self.sbox.wrap(x); // shifting may have moved a particle across a periodic side
         }
-        let radii: Vec<f64> = self
-            .particles
-            .h
-            .iter()
-            .map(|&h| CubicSpline::<D>::support(h))
-            .collect();
+        let radii: Vec<f64> = self.particles.h.iter().map(|&h| support(h)).collect();
         let mut lists = NeighborList::default();
         NeighborSearch::new()
             .update(&self.sbox, &positions, &radii, &mut lists)

@@ -43,7 +43,7 @@ use crate::correction::BonetLok;
 use crate::error::SimError;
 use crate::integrate::leapfrog::{correct, drift_and_predict};
 use crate::integrate::{stable_time_step, TimeStepLimit};
-use crate::kernel::CubicSpline;
+use crate::kernel::support;
 use crate::particles::{ParticleKind, Particles};
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::particle_shifting::apply_shifts;
@@ -141,10 +141,7 @@ impl<const D: usize> Simulation<D> {
                 "duct_area is the quasi-one-dimensional model: it needs dimension 1, not {D}"
             )));
         }
-        let support = particles
-            .h
-            .iter()
-            .fold(0.0_f64, |m, &h| m.max(CubicSpline::<D>::support(h)));
+        let support = particles.h.iter().fold(0.0_f64, |m, &h| m.max(support(h)));
         for zone in &zones {
             zone.validate(support)?;
         }
@@ -333,6 +330,7 @@ impl<const D: usize> Simulation<D> {
                 &self.factors,
                 &self.neighbors,
                 &self.sbox,
+                self.settings.kernel,
                 dt,
             );
             apply_shifts(&mut self.particles, &shifts);
@@ -403,12 +401,8 @@ impl<const D: usize> Simulation<D> {
 
     pub(super) fn fill_radii(&mut self) {
         self.radii.clear();
-        self.radii.extend(
-            self.particles
-                .h
-                .iter()
-                .map(|&h| CubicSpline::<D>::support(h)),
-        );
+        self.radii
+            .extend(self.particles.h.iter().map(|&h| support(h)));
     }
 
     /// Wrap periodic positions, refresh h (when adaptive), p and c.
@@ -545,9 +539,15 @@ impl<const D: usize> Simulation<D> {
             &self.neighbors,
             &self.search,
             &self.sbox,
+            self.settings.kernel,
             |w| mirrors.get(&ids[w]).copied(),
         );
-        let sums = wall_kernel_sums(&self.particles, &self.neighbors, &self.sbox);
+        let sums = wall_kernel_sums(
+            &self.particles,
+            &self.neighbors,
+            &self.sbox,
+            self.settings.kernel,
+        );
         let gas = self.settings.gas;
         let p = &mut self.particles;
         self.wall_viscous_velocity.resize(p.len(), [0.0; D]);

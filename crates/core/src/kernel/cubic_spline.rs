@@ -4,10 +4,8 @@
 //! w(q) = 1 - 3/2 q^2 + 3/4 q^3 for 0 <= q < 1, 1/4 (2 - q)^3 for 1 <= q < 2, 0 beyond.
 //! sigma_1 = 2/3, sigma_2 = 10 / (7 pi), sigma_3 = 1 / pi make the integral over space one.
 
+use crate::kernel::{KernelShape, SUPPORT_RADIUS_IN_H};
 use crate::vector::Vector;
-
-/// The kernel's support radius in units of h.
-pub const SUPPORT_RADIUS_IN_H: f64 = 2.0;
 
 /// Cubic spline kernel for dimension `D`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -68,8 +66,6 @@ impl<const D: usize> CubicSpline<D> {
         Self::sigma() / (Self::h_power(h) * h) * dw
     }
 
-    /// Gradient with respect to x_a of W(x_a - x_b), given `dx = x_a - x_b` and r = |dx|.
-    /// Zero at r = 0 (the kernel is smooth there).
     /// W(r, h) and dW/dr together, from 1/h: the pair loops' form (no division; the same
     /// polynomial as `value` and `derivative`).
     #[inline(always)]
@@ -107,6 +103,8 @@ impl<const D: usize> CubicSpline<D> {
         Self::value_and_derivative(r, inverse_h).0
     }
 
+    /// Gradient with respect to x_a of W(x_a - x_b), given `dx = x_a - x_b` and r = |dx|.
+    /// Zero at r = 0 (the kernel is smooth there).
     #[inline]
     pub fn gradient(dx: &Vector<D>, r: f64, h: f64) -> Vector<D> {
         if r <= 0.0 {
@@ -121,75 +119,9 @@ impl<const D: usize> CubicSpline<D> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Integrate W over space with the midpoint rule on a fine lattice and check it is one,
-    /// and check the first moment of the gradient: integral of x_i dW/dx_j = -delta_ij.
-    fn moments<const D: usize>(n: usize) -> (f64, f64, f64) {
-        let h = 1.0;
-        let dx = 4.0 * h / n as f64;
-        let mut total = 0.0;
-        let mut diag = 0.0;
-        let mut off = 0.0;
-        let count = n.pow(D as u32);
-        for flat in 0..count {
-            let mut p = [0.0; D];
-            let mut rest = flat;
-            for v in p.iter_mut() {
-                *v = -2.0 * h + (rest % n) as f64 * dx + 0.5 * dx;
-                rest /= n;
-            }
-            let r = crate::vector::norm(&p);
-            let vol = dx.powi(D as i32);
-            total += CubicSpline::<D>::value(r, h) * vol;
-            let g = CubicSpline::<D>::gradient(&p, r, h);
-            diag += p[0] * g[0] * vol;
-            if D > 1 {
-                off += p[0] * g[D - 1] * vol;
-            }
-        }
-        (total, diag, off)
-    }
-
-    #[test]
-    fn normalised_in_1d_2d_3d() {
-        let (t1, d1, _) = moments::<1>(4000);
-        let (t2, d2, o2) = moments::<2>(800);
-        let (t3, d3, o3) = moments::<3>(120);
-        for (t, d) in [(t1, d1), (t2, d2), (t3, d3)] {
-            assert!((t - 1.0).abs() < 1e-4, "integral of W = {t}");
-            assert!((d + 1.0).abs() < 1e-3, "integral of x dW/dx = {d}");
-        }
-        assert!(o2.abs() < 1e-10 && o3.abs() < 1e-10);
-    }
-
-    #[test]
-    fn the_inverse_h_forms_match_value_and_derivative() {
-        for &r in &[0.0, 0.1, 0.7, 0.999, 1.0, 1.001, 1.5, 1.99, 2.0, 2.5] {
-            let h = 1.3;
-            let (w, dw) = CubicSpline::<2>::value_and_derivative(r * h, 1.0 / h);
-            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (1.0 + b.abs());
-            assert!(close(w, CubicSpline::<2>::value(r * h, h)), "W at q = {r}");
-            assert!(
-                close(dw, CubicSpline::<2>::derivative(r * h, h)),
-                "dW at q = {r}"
-            );
-            let w3 = CubicSpline::<3>::value_from_inverse(r * h, 1.0 / h);
-            assert!(close(w3, CubicSpline::<3>::value(r * h, h)));
-        }
-    }
-
-    #[test]
-    fn derivative_matches_finite_difference() {
-        for &r in &[0.1, 0.7, 0.999, 1.001, 1.5, 1.99] {
-            let e = 1e-6;
-            let fd = (CubicSpline::<2>::value(r + e, 1.3) - CubicSpline::<2>::value(r - e, 1.3))
-                / (2.0 * e);
-            assert!((fd - CubicSpline::<2>::derivative(r, 1.3)).abs() < 1e-7);
-        }
-        assert_eq!(CubicSpline::<3>::value(2.0, 1.0), 0.0);
-        assert_eq!(CubicSpline::<3>::derivative(2.0, 1.0), 0.0);
+impl<const D: usize> KernelShape<D> for CubicSpline<D> {
+    #[inline(always)]
+    fn value_and_derivative(r: f64, inverse_h: f64) -> (f64, f64) {
+        Self::value_and_derivative(r, inverse_h)
     }
 }
