@@ -4,7 +4,7 @@
 //! w(q) = 1 - 3/2 q^2 + 3/4 q^3 for 0 <= q < 1, 1/4 (2 - q)^3 for 1 <= q < 2, 0 beyond.
 //! sigma_1 = 2/3, sigma_2 = 10 / (7 pi), sigma_3 = 1 / pi make the integral over space one.
 
-use crate::kernel::{KernelShape, SUPPORT_RADIUS_IN_H};
+use crate::kernel::KernelShape;
 use crate::vector::Vector;
 
 /// Cubic spline kernel for dimension `D`.
@@ -19,12 +19,6 @@ impl<const D: usize> CubicSpline<D> {
             2 => 10.0 / (7.0 * std::f64::consts::PI),
             _ => 1.0 / std::f64::consts::PI,
         }
-    }
-
-    /// Support radius 2h.
-    #[inline]
-    pub fn support(h: f64) -> f64 {
-        SUPPORT_RADIUS_IN_H * h
     }
 
     #[inline]
@@ -84,17 +78,6 @@ impl<const D: usize> CubicSpline<D> {
         };
         let norm = Self::sigma() * Self::h_power(inverse_h);
         (norm * w, norm * inverse_h * dw)
-    }
-
-    /// grad W = dW/dr dx / r from a derivative already computed (0 at r = 0).
-    #[inline(always)]
-    pub fn gradient_from_derivative(dx: &Vector<D>, r: f64, dw: f64) -> Vector<D> {
-        if r > 0.0 {
-            let scale = dw / r;
-            dx.map(|d| d * scale)
-        } else {
-            [0.0; D]
-        }
     }
 
     /// W(r, h) from 1/h.
