@@ -44,6 +44,8 @@ pub struct TermColumns<const D: usize> {
     /// The heat conduction's share of D e_a/Dt (0 for wall pairs), and e_b it reads.
     conduction: Vec<f64>,
     energy_b: Vec<f64>,
+    /// The pressure, artificial and viscous factors of the pair added up.
+    factor: Vec<f64>,
     /// The pair's share of D rho_a/Dt, of m_b (total) grad and of D e_a/Dt.
     drho: Vec<f64>,
     momentum: [Vec<f64>; D],
@@ -70,6 +72,7 @@ impl<const D: usize> Default for TermColumns<D> {
             density_diffusion: Vec::new(),
             conduction: Vec::new(),
             energy_b: Vec::new(),
+            factor: Vec::new(),
             drho: Vec::new(),
             momentum: std::array::from_fn(|_| Vec::new()),
             energy: Vec::new(),
@@ -101,6 +104,7 @@ impl<const D: usize> TermColumns<D> {
             &mut self.density_diffusion,
             &mut self.conduction,
             &mut self.energy_b,
+            &mut self.factor,
             &mut self.drho,
             &mut self.energy,
             &mut self.contact,
@@ -333,16 +337,27 @@ impl<const D: usize> TermColumns<D> {
             &self.viscous[..n],
             &self.density_diffusion[..n],
         );
-        let momentum: [&mut [f64]; D] = self.momentum.each_mut().map(|c| &mut c[..n]);
+        let factor = &mut self.factor[..n];
         let (drho, energy) = (&mut self.drho[..n], &mut self.energy[..n]);
-        for k in 0..n {
-            let factor = pressure[k] + artificial[k] + viscous[k];
-            drho[k] = fa.rho * volume_b[k] * du_dot_grad[k] + density_diffusion[k];
-            for i in 0..D {
-                momentum[i][k] = m_b[k] * factor * grad[i][k];
-            }
-            energy[k] = 0.5 * m_b[k] * factor * du_dot_grad[k];
+        scalar_shares(
+            fa.rho,
+            ScalarShareInputs {
+                m_b,
+                volume_b,
+                du_dot_grad,
+                pressure,
+                artificial,
+                viscous,
+                density_diffusion,
+            },
+            factor,
+            drho,
+            energy,
+        );
+        for (momentum, grad) in self.momentum.iter_mut().zip(grad) {
+            momentum_shares(m_b, factor, grad, &mut momentum[..n]);
         }
+        let momentum: [&mut [f64]; D] = self.momentum.each_mut().map(|c| &mut c[..n]);
         if along_velocity_difference(inputs).is_some() {
             // Morris's term: -m_b C_ab u_ab into the momentum share (D u_a/Dt subtracts it)
             // and -1/2 m_b C_ab |u_ab|^2 into the energy share.
@@ -373,6 +388,28 @@ impl<const D: usize> TermColumns<D> {
     ) {
         let n = batch.len();
         let mirrored = inputs.wall_viscous_velocity.is_some();
+        let mut drho = rate.drho;
+        for share in &self.drho[..n] {
+            drho += share;
+        }
+        rate.drho = drho;
+        if !batch.is_wall_b[..n].contains(&true) {
+            // Most particles have no wall among their neighbours: the same sums without the
+            // wall terms, which would add exact zeros (x - 0 * dx is x).
+            for i in 0..D {
+                let mut dv = rate.dv[i];
+                for share in &self.momentum[i][..n] {
+                    dv -= share;
+                }
+                rate.dv[i] = dv;
+            }
+            let mut de = rate.de;
+            for share in &self.energy[..n] {
+                de += share;
+            }
+            rate.de = self.particle_energy_sums(inputs, fa, n, de);
+            return;
+        }
         let (contact, wall_work) = (&mut self.contact[..n], &mut self.wall_work[..n]);
         for k in 0..n {
             (contact[k], wall_work[k]) = (0.0, 0.0);
@@ -390,11 +427,6 @@ impl<const D: usize> TermColumns<D> {
                 wall_work[k] = 0.5 * batch.m_b[k] * correction;
             }
         }
-        let mut drho = rate.drho;
-        for share in &self.drho[..n] {
-            drho += share;
-        }
-        rate.drho = drho;
         for i in 0..D {
             let (momentum, dx) = (&self.momentum[i][..n], &batch.dx[i][..n]);
             let mut dv = rate.dv[i];
@@ -411,6 +443,18 @@ impl<const D: usize> TermColumns<D> {
                 de += wall_work[k];
             }
         }
+        rate.de = self.particle_energy_sums(inputs, fa, n, de);
+    }
+
+    /// D e_a/Dt's sums after the pair shares: conduction's, then the isentropic diffusion's
+    /// energy of the diffused density, each added once to `de`.
+    fn particle_energy_sums(
+        &self,
+        inputs: &RateInputs<'_, D>,
+        fa: &ParticleFactor<D>,
+        n: usize,
+        mut de: f64,
+    ) -> f64 {
         if inputs.settings.heat_conduction.is_some() {
             // its own sum, added last (the scalar loop in physics/rates.rs does the same)
             let mut conducted = 0.0;
@@ -429,7 +473,7 @@ impl<const D: usize> TermColumns<D> {
                 de += diffusion.energy_rate(fa.pressure_half, diffused);
             }
         }
-        rate.de = de;
+        de
     }
 }
 
@@ -466,5 +510,57 @@ fn repulsion<const D: usize, K: KernelShape<D>>(
             let ratio = kernel_ratio::<D, K>(w[k], inverse_h[k], spacing);
             pressure[k] *= 1.0 + rep.zeta * ratio.powf(rep.exponent);
         }
+    }
+}
+
+/// The per-pair columns the scalar shares are made of.
+struct ScalarShareInputs<'a> {
+    m_b: &'a [f64],
+    volume_b: &'a [f64],
+    du_dot_grad: &'a [f64],
+    pressure: &'a [f64],
+    artificial: &'a [f64],
+    viscous: &'a [f64],
+    density_diffusion: &'a [f64],
+}
+
+/// Each pair's summed force factor and its shares of D rho_a/Dt and D e_a/Dt. A function of
+/// its own, with every output a slice argument, so that the compiler knows the outputs
+/// alias nothing and vectorises the loop: written inline over columns borrowed from one
+/// struct it stayed scalar (perf: 17% of the rates' column samples in this one loop).
+fn scalar_shares(
+    rho_a: f64,
+    columns: ScalarShareInputs<'_>,
+    factor: &mut [f64],
+    drho: &mut [f64],
+    energy: &mut [f64],
+) {
+    let n = factor.len();
+    let ScalarShareInputs {
+        m_b,
+        volume_b,
+        du_dot_grad,
+        pressure,
+        artificial,
+        viscous,
+        density_diffusion,
+    } = columns;
+    let (m_b, volume_b, du_dot_grad) = (&m_b[..n], &volume_b[..n], &du_dot_grad[..n]);
+    let (pressure, artificial, viscous) = (&pressure[..n], &artificial[..n], &viscous[..n]);
+    let (density_diffusion, drho, energy) =
+        (&density_diffusion[..n], &mut drho[..n], &mut energy[..n]);
+    for k in 0..n {
+        factor[k] = pressure[k] + artificial[k] + viscous[k];
+        drho[k] = rho_a * volume_b[k] * du_dot_grad[k] + density_diffusion[k];
+        energy[k] = 0.5 * m_b[k] * factor[k] * du_dot_grad[k];
+    }
+}
+
+/// One axis of each pair's share of m_b (total factor) grad, as `scalar_shares` says why.
+fn momentum_shares(m_b: &[f64], factor: &[f64], grad: &[f64], momentum: &mut [f64]) {
+    let n = momentum.len();
+    let (m_b, factor, grad) = (&m_b[..n], &factor[..n], &grad[..n]);
+    for k in 0..n {
+        momentum[k] = m_b[k] * factor[k] * grad[k];
     }
 }
