@@ -153,7 +153,7 @@ SHORT = {"sod": ["time.end=0.02", "time.output_interval=0.01", "setup.n_left=80"
                          "nozzle_subsonic", "nozzle_supersonic", "nozzle_shock")},
          **{name: ["time.end=0.1", "time.output_interval=0.05", "setup.average_from=0.05"]
             for name in ("cylinder_re40_prescribed", "cylinder_re40_nonreflecting",
-                         "cylinder_re40_shifting",
+                         "cylinder_re40_shifting", "cylinder_re40_fine_wendland",
                          "cylinder_re100_graded", "cylinder_re100_uniform",
                          "cylinder_re100_graded_w16", "cylinder_re100_graded_w32",
                          "cylinder_re100_graded_shifting")}}

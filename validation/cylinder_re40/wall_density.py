@@ -91,10 +91,30 @@ def study(label: str, folder: Path, ref: dict[str, Any]) -> dict[str, Any]:
             "front_gap": closest_at_front(case, snapshots)}
 
 
+def plot_cp(runs: list[tuple[str, dict[str, Any]]], ref: dict[str, Any], path: Path,
+            title: str) -> None:
+    """Each run's time-mean cp(theta) with its RMS bars, on the reference's curve."""
+    from throughflow import plots
+    from throughflow.setups.cylinder_plots import draw_cp
+
+    fig, axes = plots.new_figure(1, 1, width=8, height=5)
+    ax = axes[0, 0]
+    ax.plot(ref["theta"], ref["cp"], "k-", lw=1.5, label="finite volume (OpenFOAM)")
+    for k, (label, summary) in enumerate(runs):
+        draw_cp(ax, summary, label, fmt="os^v"[k % 4], ms=3, color=f"C{k}")
+    ax.legend()
+    fig.suptitle(title, fontsize=10)
+    plots.save(fig, path)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("runs", nargs="+", help="LABEL=RUN_DIR, finished runs")
     parser.add_argument("--out", type=Path, default=None)
+    parser.add_argument("--plot", type=Path, default=None,
+                        help="PNG of each run's cp(theta) against the reference")
+    parser.add_argument("--title", default="Re = 40 cylinder: surface pressure (time mean, "
+                        "RMS error bars)", help="the plot's title")
     parser.add_argument("--what", default="Re = 40 cylinder: the plain kernel-sum wall density "
                         "against the fluid-referenced one (physics.wall_density)",
                         help="what the runs compare, for the JSON")
@@ -129,6 +149,10 @@ def main() -> None:
             surface = float(np.interp(theta, ref["theta"], ref["cp"]))
             print(f"   {theta:5.0f} deg: " + " ".join(f"{v:7.3f}" for v in values)
                   + f"   reference surface {surface:.3f}")
+    if args.plot is not None:
+        plot_cp([(item.partition("=")[0], load_run(Path(item.partition("=")[2])).summary)
+                 for item in args.runs], ref, args.plot, args.title)
+        print(f"wrote {args.plot}")
     if args.out is not None:
         out = {"what": args.what, "runs": rows, "git": git_revision(HERE.parents[1])}
         args.out.write_text(json.dumps(out, indent=1, default=float) + "\n")
