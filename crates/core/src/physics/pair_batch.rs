@@ -16,6 +16,16 @@ use crate::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
 use crate::physics::particle_factors::ParticleFactors;
 use crate::vector::{dot, Vector};
 
+/// What a batch is filled for: the kernel, the walls' mirrored velocities (indexed like the
+/// particles) when the walls are no-slip, and whether the artificial viscosity's alpha_b
+/// is wanted.
+#[derive(Clone, Copy)]
+pub struct PairNeeds<'a, const D: usize> {
+    pub wall_viscous_velocity: Option<&'a [Vector<D>]>,
+    pub kernel: Kernel,
+    pub with_alpha: bool,
+}
+
 /// The neighbours of one particle `a`, column k for its k-th neighbour.
 #[derive(Clone, Debug)]
 pub struct PairBatch<const D: usize> {
@@ -25,8 +35,10 @@ pub struct PairBatch<const D: usize> {
     pub dx: [Vec<f64>; D],
     pub h_b: Vec<f64>,
     pub v_b: [Vec<f64>; D],
-    /// The velocity the viscous terms see: a wall's mirrored one, else v_b.
-    pub v_viscous_b: [Vec<f64>; D],
+    /// The velocity the viscous terms see, a wall's mirrored one, else v_b: filled only when
+    /// a neighbour is a wall with a mirrored velocity (`v_viscous_b()` reads v_b otherwise).
+    v_viscous_b: [Vec<f64>; D],
+    viscous_velocity_differs: bool,
     pub rho_b: Vec<f64>,
     pub inverse_density_b: Vec<f64>,
     pub pressure_half_b: Vec<f64>,
@@ -34,6 +46,7 @@ pub struct PairBatch<const D: usize> {
     pub volume_b: Vec<f64>,
     pub spacing_b: Vec<f64>,
     pub c_b: Vec<f64>,
+    /// Filled only when the batch is filled `with_alpha` (the artificial viscosity is on).
     pub alpha_b: Vec<f64>,
     pub is_wall_b: Vec<bool>,
     // the geometry
@@ -56,6 +69,7 @@ impl<const D: usize> Default for PairBatch<D> {
             h_b: column(),
             v_b: std::array::from_fn(|_| column()),
             v_viscous_b: std::array::from_fn(|_| column()),
+            viscous_velocity_differs: false,
             rho_b: column(),
             inverse_density_b: column(),
             pressure_half_b: column(),
@@ -83,6 +97,15 @@ impl<const D: usize> PairBatch<D> {
 
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// Axis i of the velocity the viscous terms see for each pair.
+    pub fn v_viscous_b(&self, i: usize) -> &[f64] {
+        if self.viscous_velocity_differs {
+            &self.v_viscous_b[i][..self.len]
+        } else {
+            &self.v_b[i][..self.len]
+        }
     }
 
     fn resize(&mut self, n: usize) {
@@ -118,51 +141,48 @@ impl<const D: usize> PairBatch<D> {
     }
 
     /// Gather the neighbours `neighbors` of particle a and compute their geometry.
-    /// `wall_viscous_velocity` (indexed like the particles) is what a wall neighbour shows
-    /// the viscous terms, when the walls are no-slip.
-    /// The neighbours' data is copied into the columns by plain loads and stores, in order.
+    /// The neighbours' data is copied into the columns by plain loads and stores, in order;
+    /// what most pairs do not need (alpha_b unless `needs.with_alpha`, the mirrored
+    /// velocities of wall neighbours) is not gathered, since the gather is about a third of
+    /// the rates pass (benchmarks/README.md, rows 21-23).
     pub fn fill(
         &mut self,
         factors: &ParticleFactors<D>,
         sbox: &SearchBox<D>,
         a: usize,
         neighbors: &[u32],
-        wall_viscous_velocity: Option<&[Vector<D>]>,
-        kernel: Kernel,
+        needs: PairNeeds<'_, D>,
     ) {
+        let PairNeeds {
+            wall_viscous_velocity,
+            kernel,
+            with_alpha,
+        } = needs;
         let n = neighbors.len();
         self.resize(n);
         let fa = &factors[a];
         // Columns cut to n, so that the stores below need no bounds checks.
         let dx: [&mut [f64]; D] = self.dx.each_mut().map(|c| &mut c[..n]);
         let v_b: [&mut [f64]; D] = self.v_b.each_mut().map(|c| &mut c[..n]);
-        let v_viscous_b: [&mut [f64]; D] = self.v_viscous_b.each_mut().map(|c| &mut c[..n]);
         let (h_b, rho_b, inverse_density_b, pressure_half_b) = (
             &mut self.h_b[..n],
             &mut self.rho_b[..n],
             &mut self.inverse_density_b[..n],
             &mut self.pressure_half_b[..n],
         );
-        let (m_b, volume_b, spacing_b, c_b, alpha_b, is_wall_b) = (
+        let (m_b, volume_b, spacing_b, c_b, is_wall_b) = (
             &mut self.m_b[..n],
             &mut self.volume_b[..n],
             &mut self.spacing_b[..n],
             &mut self.c_b[..n],
-            &mut self.alpha_b[..n],
             &mut self.is_wall_b[..n],
         );
         for (k, &b) in neighbors.iter().enumerate() {
-            let b = b as usize;
-            let fb = &factors[b];
+            let fb = &factors[b as usize];
             let d = sbox.displacement(&fa.x, &fb.x);
-            let v_viscous = match wall_viscous_velocity {
-                Some(velocity) if fb.is_wall => &velocity[b],
-                _ => &fb.v,
-            };
             for i in 0..D {
                 dx[i][k] = d[i];
                 v_b[i][k] = fb.v[i];
-                v_viscous_b[i][k] = v_viscous[i];
             }
             h_b[k] = fb.h;
             rho_b[k] = fb.rho;
@@ -172,8 +192,28 @@ impl<const D: usize> PairBatch<D> {
             volume_b[k] = fb.volume;
             spacing_b[k] = fb.spacing;
             c_b[k] = fb.c;
-            alpha_b[k] = fb.alpha;
             is_wall_b[k] = fb.is_wall;
+        }
+        if with_alpha {
+            for (alpha, &b) in self.alpha_b[..n].iter_mut().zip(neighbors) {
+                *alpha = factors[b as usize].alpha;
+            }
+        }
+        self.viscous_velocity_differs = false;
+        if let Some(velocity) = wall_viscous_velocity {
+            if self.is_wall_b[..n].contains(&true) {
+                self.viscous_velocity_differs = true;
+                for i in 0..D {
+                    self.v_viscous_b[i][..n].copy_from_slice(&self.v_b[i][..n]);
+                }
+                for (k, &b) in neighbors.iter().enumerate() {
+                    if self.is_wall_b[k] {
+                        for i in 0..D {
+                            self.v_viscous_b[i][k] = velocity[b as usize][i];
+                        }
+                    }
+                }
+            }
         }
         // One loop per kernel, so that each is straight-line code.
         match kernel {

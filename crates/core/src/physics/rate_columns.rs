@@ -146,7 +146,7 @@ impl<const D: usize> TermColumns<D> {
         let grad_w: [&[f64]; D] = std::array::from_fn(|i| &batch.grad_w[i][..n]);
         let dx: [&[f64]; D] = std::array::from_fn(|i| &batch.dx[i][..n]);
         let v_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_b[i][..n]);
-        let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_viscous_b[i][..n]);
+        let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| batch.v_viscous_b(i));
         let (w, r_squared, h, pressure_half_b) = (
             &batch.w[..n],
             &batch.r_squared[..n],
@@ -266,7 +266,7 @@ impl<const D: usize> TermColumns<D> {
             None => density_diffusion.fill(0.0),
         }
         if let Some(visc) = along_velocity_difference {
-            let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| &batch.v_viscous_b[i][..n]);
+            let v_viscous_b: [&[f64]; D] = std::array::from_fn(|i| batch.v_viscous_b(i));
             let du_viscous: [&mut [f64]; D] = self.du_viscous.each_mut().map(|c| &mut c[..n]);
             for i in 0..D {
                 for k in 0..n {
@@ -421,7 +421,7 @@ impl<const D: usize> TermColumns<D> {
             }
             if mirrored {
                 let grad: Vector<D> = std::array::from_fn(|i| self.grad[i][k]);
-                let du: Vector<D> = std::array::from_fn(|i| fa.v[i] - batch.v_viscous_b[i][k]);
+                let du: Vector<D> = std::array::from_fn(|i| fa.v[i] - batch.v_viscous_b(i)[k]);
                 let correction = (self.artificial[k] + self.viscous[k])
                     * (dot(&du, &grad) - self.du_dot_grad[k]);
                 wall_work[k] = 0.5 * batch.m_b[k] * correction;

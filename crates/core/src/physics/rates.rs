@@ -18,7 +18,7 @@ use crate::correction::bonet_lok::{self_term, Correction, MomentSums, ParticleCo
 use crate::correction::BonetLok;
 use crate::particles::Particles;
 use crate::physics::artificial_viscosity::ETA_SQUARED_OVER_H_SQUARED;
-use crate::physics::pair_batch::PairBatch;
+use crate::physics::pair_batch::{PairBatch, PairNeeds};
 use crate::physics::pair_geometry::PairGeometry;
 use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::pressure::pressure_factor;
@@ -161,8 +161,11 @@ impl<const D: usize> PairScratch<D> {
             inputs.sbox,
             a,
             inputs.neighbors.neighbors(a),
-            inputs.wall_viscous_velocity,
-            inputs.settings.kernel,
+            PairNeeds {
+                wall_viscous_velocity: inputs.wall_viscous_velocity,
+                kernel: inputs.settings.kernel,
+                with_alpha: inputs.settings.artificial_viscosity.is_some(),
+            },
         );
     }
 }
