@@ -39,6 +39,8 @@ pub struct PairBatch<const D: usize> {
     /// a neighbour is a wall with a mirrored velocity (`v_viscous_b()` reads v_b otherwise).
     v_viscous_b: [Vec<f64>; D],
     viscous_velocity_differs: bool,
+    /// Whether any neighbour is a wall particle.
+    has_wall: bool,
     pub rho_b: Vec<f64>,
     pub inverse_density_b: Vec<f64>,
     pub pressure_half_b: Vec<f64>,
@@ -70,6 +72,7 @@ impl<const D: usize> Default for PairBatch<D> {
             v_b: std::array::from_fn(|_| column()),
             v_viscous_b: std::array::from_fn(|_| column()),
             viscous_velocity_differs: false,
+            has_wall: false,
             rho_b: column(),
             inverse_density_b: column(),
             pressure_half_b: column(),
@@ -97,6 +100,11 @@ impl<const D: usize> PairBatch<D> {
 
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// Whether any of the pairs is with a wall particle.
+    pub fn has_wall(&self) -> bool {
+        self.has_wall
     }
 
     /// Axis i of the velocity the viscous terms see for each pair.
@@ -199,9 +207,10 @@ impl<const D: usize> PairBatch<D> {
                 *alpha = factors[b as usize].alpha;
             }
         }
+        self.has_wall = self.is_wall_b[..n].contains(&true);
         self.viscous_velocity_differs = false;
         if let Some(velocity) = wall_viscous_velocity {
-            if self.is_wall_b[..n].contains(&true) {
+            if self.has_wall {
                 self.viscous_velocity_differs = true;
                 for i in 0..D {
                     self.v_viscous_b[i][..n].copy_from_slice(&self.v_b[i][..n]);

@@ -393,7 +393,7 @@ impl<const D: usize> TermColumns<D> {
             drho += share;
         }
         rate.drho = drho;
-        if !batch.is_wall_b[..n].contains(&true) {
+        if !batch.has_wall() {
             // Most particles have no wall among their neighbours: the same sums without the
             // wall terms, which would add exact zeros (x - 0 * dx is x).
             for i in 0..D {
