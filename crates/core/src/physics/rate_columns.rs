@@ -339,19 +339,12 @@ impl<const D: usize> TermColumns<D> {
         );
         let factor = &mut self.factor[..n];
         let (drho, energy) = (&mut self.drho[..n], &mut self.energy[..n]);
-        scalar_shares(
-            fa.rho,
-            ScalarShareInputs {
-                m_b,
-                volume_b,
-                du_dot_grad,
-                pressure,
-                artificial,
-                viscous,
-                density_diffusion,
-            },
+        density_shares(fa.rho, volume_b, du_dot_grad, density_diffusion, drho);
+        factor_and_energy_shares(
+            m_b,
+            du_dot_grad,
+            [pressure, artificial, viscous],
             factor,
-            drho,
             energy,
         );
         for (momentum, grad) in self.momentum.iter_mut().zip(grad) {
@@ -513,50 +506,44 @@ fn repulsion<const D: usize, K: KernelShape<D>>(
     }
 }
 
-/// The per-pair columns the scalar shares are made of.
-struct ScalarShareInputs<'a> {
-    m_b: &'a [f64],
-    volume_b: &'a [f64],
-    du_dot_grad: &'a [f64],
-    pressure: &'a [f64],
-    artificial: &'a [f64],
-    viscous: &'a [f64],
-    density_diffusion: &'a [f64],
+/// Each pair's share of D rho_a/Dt. This and the next two loops are functions of their own,
+/// every output a slice argument, so that the compiler knows the outputs alias nothing and
+/// vectorises them: written inline over columns borrowed from one struct, the shares' loop
+/// stayed scalar (perf: 17% of the rates' column samples in it; benchmarks row 22).
+fn density_shares(
+    rho_a: f64,
+    volume_b: &[f64],
+    du_dot_grad: &[f64],
+    density_diffusion: &[f64],
+    drho: &mut [f64],
+) {
+    let n = drho.len();
+    let (volume_b, du_dot_grad) = (&volume_b[..n], &du_dot_grad[..n]);
+    let density_diffusion = &density_diffusion[..n];
+    for k in 0..n {
+        drho[k] = rho_a * volume_b[k] * du_dot_grad[k] + density_diffusion[k];
+    }
 }
 
-/// Each pair's summed force factor and its shares of D rho_a/Dt and D e_a/Dt. A function of
-/// its own, with every output a slice argument, so that the compiler knows the outputs
-/// alias nothing and vectorises the loop: written inline over columns borrowed from one
-/// struct it stayed scalar (perf: 17% of the rates' column samples in this one loop).
-fn scalar_shares(
-    rho_a: f64,
-    columns: ScalarShareInputs<'_>,
+/// Each pair's summed force factor (pressure, artificial and physical viscosity) and its
+/// share of D e_a/Dt.
+fn factor_and_energy_shares(
+    m_b: &[f64],
+    du_dot_grad: &[f64],
+    [pressure, artificial, viscous]: [&[f64]; 3],
     factor: &mut [f64],
-    drho: &mut [f64],
     energy: &mut [f64],
 ) {
     let n = factor.len();
-    let ScalarShareInputs {
-        m_b,
-        volume_b,
-        du_dot_grad,
-        pressure,
-        artificial,
-        viscous,
-        density_diffusion,
-    } = columns;
-    let (m_b, volume_b, du_dot_grad) = (&m_b[..n], &volume_b[..n], &du_dot_grad[..n]);
+    let (m_b, du_dot_grad, energy) = (&m_b[..n], &du_dot_grad[..n], &mut energy[..n]);
     let (pressure, artificial, viscous) = (&pressure[..n], &artificial[..n], &viscous[..n]);
-    let (density_diffusion, drho, energy) =
-        (&density_diffusion[..n], &mut drho[..n], &mut energy[..n]);
     for k in 0..n {
         factor[k] = pressure[k] + artificial[k] + viscous[k];
-        drho[k] = rho_a * volume_b[k] * du_dot_grad[k] + density_diffusion[k];
         energy[k] = 0.5 * m_b[k] * factor[k] * du_dot_grad[k];
     }
 }
 
-/// One axis of each pair's share of m_b (total factor) grad, as `scalar_shares` says why.
+/// One axis of each pair's share of m_b (total factor) grad, as `density_shares` says why.
 fn momentum_shares(m_b: &[f64], factor: &[f64], grad: &[f64], momentum: &mut [f64]) {
     let n = momentum.len();
     let (m_b, factor, grad) = (&m_b[..n], &factor[..n], &grad[..n]);
