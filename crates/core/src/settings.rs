@@ -115,6 +115,12 @@ pub enum WallDensity {
     /// wall part and B_w the fluid part of S_w. A uniformly compressed fluid then has the
     /// wall at its own density, and a fluid particle pressed closer raises it as before.
     FluidReferenced,
+    /// The Shepard density of the fluid around the wall particle alone, rho_w = rho_f:
+    /// the fluid's density continued into the wall (with the Shepard energy, Adami, Hu &
+    /// Adams 2012's pressure for a wall at rest), free of the kernel sum's particle-scale
+    /// noise. It exerts no restoring pressure on an approaching particle, so it leans on
+    /// the wall contact force and the repulsive term to keep the fluid out.
+    FluidShepard,
 }
 
 /// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.

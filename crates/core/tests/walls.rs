@@ -142,13 +142,18 @@ fn pressed_particle_raises_the_wall_under_it(form: WallDensity) {
 }
 
 /// The lowest position the pushed particle of the first fluid row reaches when thrown at the
-/// wall at `speed` (c = 1), over 0.1 time units.
-fn lowest_reach(speed: f64, contact: Option<throughflow_core::settings::WallContact>) -> f64 {
+/// wall at `speed` (c = 1), over 0.1 time units, with the wall density `form`.
+fn lowest_reach(
+    speed: f64,
+    contact: Option<throughflow_core::settings::WallContact>,
+    form: WallDensity,
+) -> f64 {
     let (mut particles, sbox) = channel(20, 10, 4, 0.0);
     let pushed = 4 * 20 + 7;
     particles.v[pushed] = [0.0, -speed];
     let mut settings = common::settings(KernelCorrection::BonetLok);
     settings.wall_contact = contact;
+    settings.wall_density = form;
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     let mut lowest = f64::INFINITY;
     while sim.time() < 0.1 {
@@ -162,26 +167,38 @@ fn lowest_reach(speed: f64, contact: Option<throughflow_core::settings::WallCont
 
 #[test]
 fn the_contact_force_turns_back_a_particle_thrown_at_the_wall() {
+    // The plain sum with a short range, and the Shepard wall (no restoring pressure of its
+    // own: only the contact force, and the repulsive term, off here, turn a particle back)
+    // with the cylinder cases' range.
+    for (form, range) in [
+        (WallDensity::KernelSum, 0.75),
+        (WallDensity::FluidShepard, 0.9),
+    ] {
+        contact_turns_back_a_thrown_particle(form, range);
+    }
+}
+
+fn contact_turns_back_a_thrown_particle(form: WallDensity, range: f64) {
     // dx = 0.05: the first fluid row sits at y = dx/2, the top wall row at -dx/2.
     let dx = 0.05;
     let contact = throughflow_core::settings::WallContact {
         strength: 1.0,
-        range: 0.75,
+        range,
     };
-    let without = lowest_reach(2.0, None);
-    let with = lowest_reach(2.0, Some(contact));
-    eprintln!("lowest reach: {without} without, {with} with the contact force");
+    let without = lowest_reach(2.0, None, form);
+    let with = lowest_reach(2.0, Some(contact), form);
+    eprintln!("{form:?}: lowest reach {without} without, {with} with the contact force");
     // Without it the corrected pressure lets the particle through to the wall row; with it
     // the particle stops short of the surface's wall side.
     assert!(
         without < 0.0,
-        "the plain wall already stops it at {without}"
+        "{form:?}: the wall alone already stops it at {without}"
     );
     assert!(
         with > -0.5 * dx + 0.3 * dx,
-        "reached {with} with the contact force"
+        "{form:?}: reached {with} with the contact force"
     );
-    assert!(with > without + 0.2 * dx, "{with} vs {without}");
+    assert!(with > without + 0.2 * dx, "{form:?}: {with} vs {without}");
 }
 
 /// The wall's density beside a fluid compressed uniformly by `eps` after the wall took its
@@ -231,5 +248,16 @@ fn a_fluid_referenced_wall_keeps_the_density_of_a_uniformly_compressed_fluid() {
         referenced.abs() < 0.015,
         "the fluid-referenced wall fell short by {referenced:.4} of the fluid's rise \
          (plain sum: {plain:.3})"
+    );
+}
+
+#[test]
+fn a_fluid_shepard_wall_takes_the_fluid_density_exactly() {
+    // The fluid's own Shepard density, with nothing of the kernel sum: under a uniform
+    // compression the wall row has the fluid's density to round-off.
+    let shortfall = wall_shortfall_after_compression(WallDensity::FluidShepard, 0.01);
+    assert!(
+        shortfall.abs() < 1e-9,
+        "the fluid-Shepard wall fell short by {shortfall:e} of the fluid's rise"
     );
 }

@@ -159,6 +159,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         &[
             ("kernel_sum", WallDensity::KernelSum),
             ("fluid_referenced", WallDensity::FluidReferenced),
+            ("fluid_shepard", WallDensity::FluidShepard),
         ],
     )?;
     let particle_shifting = optional_table(d, "particle_shifting")?

@@ -23,6 +23,14 @@
 //!   rho_w = (rho_f A_w + rho_w0 B_w) / S_w0 (A_w: the wall part of S_w, B_w: the fluid
 //!   part), which is the fluid's density under a uniform compression and responds to an
 //!   approaching particle as the plain sum does.
+//!   *The fluid's density alone.* Both sums carry the fluid particles' positions, and at
+//!   M = 0.1 a 1% scatter of a kernel sum is a pressure scatter of 1.4 dynamic pressures:
+//!   on the Re = 40 cylinder at 0.05 D the outer wall ring read cp 0.5-0.8 at the front
+//!   and 1.7-2.9 five degrees beside it, against the fluid's 1.1. `WallDensity::
+//!   FluidShepard` gives the wall the Shepard density of the fluid around it, rho_w =
+//!   rho_f: with the Shepard energy, the fluid's pressure continued into the wall (Adami,
+//!   Hu & Adams 2012 for a wall at rest). It has no restoring pressure of its own (above),
+//!   so it needs the wall contact force to keep the fluid out (tests/walls.rs).
 //! - **Internal energy**: the Shepard average of the fluid's, e_w = sum_f e_f W_wf /
 //!   sum_f W_wf (an adiabatic wall: no heat flux), so p_w = (gamma - 1) rho_w e_w.
 //! - **Velocity**: the wall particles keep the body's (zero) in the store, which continuity
@@ -177,6 +185,7 @@ impl WallKernelSum {
             (WallDensity::FluidReferenced, Some(rho_f)) => {
                 scale * (rho_f / rho_w0 * self.wall + self.fluid_mass)
             }
+            (WallDensity::FluidShepard, Some(rho_f)) => rho_f,
             _ => scale * self.total,
         }
     }
