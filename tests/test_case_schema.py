@@ -197,10 +197,17 @@ def test_several_problems_are_reported_together() -> None:
     ({"case": {"dimension": 2}}, "case.dimension"),
     ({"time_step": {"dt_min": 1.0, "dt_max": 0.1}}, "time_step.dt_min"),
     ({"setup": {"left_lo": -2.0}}, "setup.left_lo"),
+    ({"physics": {"wall_density": "fluid_shepard"}}, "physics.wall_density"),
 ])
 def test_cross_table_checks(changes: dict, key: str) -> None:
     error = rejected(minimal(**changes))
     assert error.keys == [key]
+
+
+def test_the_shepard_wall_with_the_contact_force_is_accepted() -> None:
+    data = minimal(physics={"wall_density": "fluid_shepard",
+                            "wall_contact": {"strength": 4.0, "range": 0.9}})
+    assert case_from_dict(data, ()).physics.wall_density == "fluid_shepard"
 
 
 def test_shear_wave_requires_physical_viscosity() -> None:
