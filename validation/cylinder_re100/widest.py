@@ -99,6 +99,16 @@ def stored_row(spec: str) -> dict[str, Any]:
                      f"inflow face {inflow:g} D upstream")
 
 
+def label_force_axes(drag: Any, lift: Any) -> None:
+    """Labels, grids and legends of a Cd(t) axis above a Cl(t) axis."""
+    drag.set_ylabel("Cd (between outputs)")
+    lift.set_ylabel("Cl")
+    lift.set_xlabel("t U / D")
+    for ax in (drag, lift):
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=8)
+
+
 def main() -> None:
     args = arguments()
     windows = args.window or [[35.0, 60.0]]
@@ -166,12 +176,7 @@ def main() -> None:
     settled = np.concatenate([h[h[:, 0] > 5.0, 1] for _, h in histories])
     if settled.size:  # the start-up's drag peak would flatten the rest
         drag.set_ylim(min(settled.min(), CD_TARGET * 0.9) - 0.05, settled.max() + 0.05)
-    drag.set_ylabel("Cd (between outputs)")
-    lift.set_ylabel("Cl")
-    lift.set_xlabel("t U / D")
-    for ax in (drag, lift):
-        ax.grid(True, lw=0.3)
-        ax.legend(fontsize=8)
+    label_force_axes(drag, lift)
     fig.suptitle("Re = 100 graded at the widest domain (shaded: averaging windows)")
     print("\nwrote", plots.save(fig, args.out_dir / "widest.png"))
 
