@@ -198,16 +198,18 @@ def test_several_problems_are_reported_together() -> None:
     ({"time_step": {"dt_min": 1.0, "dt_max": 0.1}}, "time_step.dt_min"),
     ({"setup": {"left_lo": -2.0}}, "setup.left_lo"),
     ({"physics": {"wall_density": "fluid_shepard"}}, "physics.wall_density"),
+    ({"physics": {"wall_density": "fluid_linear"}}, "physics.wall_density"),
 ])
 def test_cross_table_checks(changes: dict, key: str) -> None:
     error = rejected(minimal(**changes))
     assert error.keys == [key]
 
 
-def test_the_shepard_wall_with_the_contact_force_is_accepted() -> None:
-    data = minimal(physics={"wall_density": "fluid_shepard",
+@pytest.mark.parametrize("wall_density", ["fluid_shepard", "fluid_linear"])
+def test_the_fluid_density_walls_with_the_contact_force_are_accepted(wall_density) -> None:
+    data = minimal(physics={"wall_density": wall_density,
                             "wall_contact": {"strength": 4.0, "range": 0.9}})
-    assert case_from_dict(data, ()).physics.wall_density == "fluid_shepard"
+    assert case_from_dict(data, ()).physics.wall_density == wall_density
 
 
 def test_shear_wave_requires_physical_viscosity() -> None:

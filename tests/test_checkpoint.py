@@ -196,7 +196,8 @@ def cylinder_case(*extra: str):
                                 "output.plots=false", "run.threads=2", *extra])
 
 
-@pytest.mark.parametrize("wall_density", ["kernel_sum", "fluid_referenced", "fluid_shepard"])
+@pytest.mark.parametrize("wall_density", ["kernel_sum", "fluid_referenced", "fluid_shepard",
+                                          "fluid_linear"])
 def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path, wall_density) -> None:
     """Walls (density scales and initial densities, impulse), Giles zones and
     births/removals: state() written to a checkpoint file and read back restores a

@@ -87,7 +87,8 @@ class PhysicsSettings(TypedDict):
     density_diffusion: DensityDiffusionSettings | None  # absent or None: off
     heat_conduction: HeatConductionSettings | None  # absent or None: off
     wall_contact: WallContactSettings | None  # absent or None: off
-    # "kernel_sum" (absent) | "fluid_referenced" | "fluid_shepard" (boundary/wall.rs)
+    # "kernel_sum" (absent) | "fluid_referenced" | "fluid_shepard" | "fluid_linear"
+    # (boundary/wall.rs)
     wall_density: str
     particle_shifting: ParticleShiftingSettings | None  # absent or None: off
     time_step: TimeStepSettings

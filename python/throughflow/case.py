@@ -108,11 +108,12 @@ def _cross_checks(case: Case) -> list[Problem]:
             "physics.heat_conduction sets the conductivity from the viscosity (gamma mu / "
             "Pr), but there is no [physics.physical_viscosity]: add one with its mu, or "
             "remove [physics.heat_conduction]"))
-    if case.physics.wall_density == "fluid_shepard" and not case.physics.wall_contact:
+    if (case.physics.wall_density in ("fluid_shepard", "fluid_linear")
+            and not case.physics.wall_contact):
         problems.append(Problem(
             "physics.wall_density",
-            'physics.wall_density = "fluid_shepard" gives the wall the fluid\'s own density, '
-            "which pushes back on no approaching particle, but there is no "
+            f'physics.wall_density = "{case.physics.wall_density}" gives the wall the '
+            "fluid's own density, which pushes back on no approaching particle, but there is no "
             "[physics.wall_contact] to keep the fluid out of the walls: add one (the cylinder "
             'cases use strength = 4.0, range = 0.9), or use "kernel_sum"'))
     if case.time_step.dt_min >= case.time_step.dt_max:

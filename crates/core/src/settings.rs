@@ -121,6 +121,13 @@ pub enum WallDensity {
     /// noise. It exerts no restoring pressure on an approaching particle, so it leans on
     /// the wall contact force and the repulsive term to keep the fluid out.
     FluidShepard,
+    /// The fluid's density continued linearly into the wall: the first-order RKPM fit over
+    /// the fluid around the wall particle, evaluated at the wall particle, so that a
+    /// density (pressure) gradient in the fluid next to the wall carries on into it.
+    /// Where that fit is impossible or would amplify the fluid's noise (a wall particle
+    /// deep in the body sees a sliver of fluid), the Shepard density. Like `FluidShepard`
+    /// it leans on the wall contact force to keep the fluid out.
+    FluidLinear,
 }
 
 /// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.

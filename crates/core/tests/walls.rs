@@ -169,10 +169,11 @@ fn lowest_reach(
 fn the_contact_force_turns_back_a_particle_thrown_at_the_wall() {
     // The plain sum with a short range, and the Shepard wall (no restoring pressure of its
     // own: only the contact force, and the repulsive term, off here, turn a particle back)
-    // with the cylinder cases' range.
+    // and the linearly continued one, with the cylinder cases' range.
     for (form, range) in [
         (WallDensity::KernelSum, 0.75),
         (WallDensity::FluidShepard, 0.9),
+        (WallDensity::FluidLinear, 0.9),
     ] {
         contact_turns_back_a_thrown_particle(form, range);
     }
@@ -201,35 +202,45 @@ fn contact_turns_back_a_thrown_particle(form: WallDensity, range: f64) {
     assert!(with > without + 0.2 * dx, "{form:?}: {with} vs {without}");
 }
 
-/// The wall's density beside a fluid compressed uniformly by `eps` after the wall took its
-/// reference (the fluid's rows pressed toward the surface y = 0 by 1 / (1 + eps), its
-/// density raised by (1 + eps) to match), as a fraction of the fluid's rise it falls short
-/// by: (rho_f - rho_w) / (rho_f - rho_0), for the wall row next to the fluid.
-fn wall_shortfall_after_compression(form: WallDensity, eps: f64) -> f64 {
+/// The densities of the wall row next to the fluid (y = -dx/2, in x order) after the walls
+/// took their reference sums in the channel's initial layout and `change` then altered the
+/// fluid, one step of 1e-12 later.
+fn top_wall_row_after(form: WallDensity, change: impl Fn(&mut Particles<2>)) -> Vec<f64> {
     let (particles, sbox) = channel(20, 10, 4, 0.0);
     let mut settings = common::settings(KernelCorrection::BonetLok);
     settings.wall_density = form;
     let mut sim = Simulation::new(particles, settings.clone(), sbox).unwrap();
     sim.advance(1e-12, Some(1)).unwrap(); // the walls take their reference sums
     let mut state = sim.state();
-    let p = &mut state.particles;
-    for i in 0..p.len() {
-        if p.kind[i] == ParticleKind::Fluid {
-            p.x[i][1] /= 1.0 + eps;
-            p.rho[i] *= 1.0 + eps;
-            p.p[i] *= 1.0 + eps;
-        }
-    }
+    change(&mut state.particles);
     let mut sim = Simulation::from_state(settings, sbox, Vec::new(), state).unwrap();
     let t = sim.time();
     sim.advance(t + 1e-12, Some(1)).unwrap();
     let p = sim.particles();
     let dx = 1.0 / 20.0;
-    let top: Vec<f64> = (0..p.len())
+    let mut top: Vec<(f64, f64)> = (0..p.len())
         .filter(|&i| p.kind[i] == ParticleKind::Wall && (p.x[i][1] + 0.5 * dx).abs() < 1e-9)
-        .map(|i| p.rho[i])
+        .map(|i| (p.x[i][0], p.rho[i]))
         .collect();
     assert_eq!(top.len(), 20);
+    top.sort_by(|a, b| a.0.total_cmp(&b.0));
+    top.into_iter().map(|(_, rho)| rho).collect()
+}
+
+/// The wall's density beside a fluid compressed uniformly by `eps` after the wall took its
+/// reference (the fluid's rows pressed toward the surface y = 0 by 1 / (1 + eps), its
+/// density raised by (1 + eps) to match), as a fraction of the fluid's rise it falls short
+/// by: (rho_f - rho_w) / (rho_f - rho_0), for the wall row next to the fluid.
+fn wall_shortfall_after_compression(form: WallDensity, eps: f64) -> f64 {
+    let top = top_wall_row_after(form, |p| {
+        for i in 0..p.len() {
+            if p.kind[i] == ParticleKind::Fluid {
+                p.x[i][1] /= 1.0 + eps;
+                p.rho[i] *= 1.0 + eps;
+                p.p[i] *= 1.0 + eps;
+            }
+        }
+    });
     let rho_w = top.iter().sum::<f64>() / top.len() as f64;
     ((1.0 + eps) - rho_w) / eps
 }
@@ -252,12 +263,44 @@ fn a_fluid_referenced_wall_keeps_the_density_of_a_uniformly_compressed_fluid() {
 }
 
 #[test]
-fn a_fluid_shepard_wall_takes_the_fluid_density_exactly() {
-    // The fluid's own Shepard density, with nothing of the kernel sum: under a uniform
-    // compression the wall row has the fluid's density to round-off.
-    let shortfall = wall_shortfall_after_compression(WallDensity::FluidShepard, 0.01);
+fn the_fluid_density_walls_take_a_uniformly_compressed_fluid_density_exactly() {
+    // The fluid's own Shepard density, or its linear fit, with nothing of the kernel sum:
+    // under a uniform compression the wall row has the fluid's density to round-off.
+    for form in [WallDensity::FluidShepard, WallDensity::FluidLinear] {
+        let shortfall = wall_shortfall_after_compression(form, 0.01);
+        assert!(
+            shortfall.abs() < 1e-9,
+            "{form:?}: the wall fell short by {shortfall:e} of the fluid's rise"
+        );
+    }
+}
+
+#[test]
+fn a_fluid_linear_wall_continues_a_density_gradient_into_the_wall() {
+    // The fluid's density rising away from the wall, rho = 1 + g y (at the shoulder of a
+    // cylinder the pressure rises away from the surface): the first-order fit gives the
+    // wall row the field's value at y = -dx/2; the Shepard average gives the value about
+    // a kernel's reach out in the fluid.
+    let (g, dx) = (0.2, 1.0 / 20.0);
+    let gradient = |p: &mut Particles<2>| {
+        for i in 0..p.len() {
+            if p.kind[i] == ParticleKind::Fluid {
+                let factor = 1.0 + g * p.x[i][1];
+                p.rho[i] *= factor;
+                p.p[i] *= factor;
+            }
+        }
+    };
+    let exact = 1.0 - g * 0.5 * dx;
+    let worst = |rows: &[f64]| rows.iter().map(|r| (r - exact).abs()).fold(0.0, f64::max);
+    let linear = worst(&top_wall_row_after(WallDensity::FluidLinear, gradient));
+    let shepard = worst(&top_wall_row_after(WallDensity::FluidShepard, gradient));
     assert!(
-        shortfall.abs() < 1e-9,
-        "the fluid-Shepard wall fell short by {shortfall:e} of the fluid's rise"
+        linear < 1e-12,
+        "the linear wall is off the field by {linear:e}"
+    );
+    assert!(
+        shepard > 0.5 * g * dx,
+        "the Shepard wall was expected a spacing or more out along the field, off by {shepard:e}"
     );
 }

@@ -160,6 +160,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             ("kernel_sum", WallDensity::KernelSum),
             ("fluid_referenced", WallDensity::FluidReferenced),
             ("fluid_shepard", WallDensity::FluidShepard),
+            ("fluid_linear", WallDensity::FluidLinear),
         ],
     )?;
     let particle_shifting = optional_table(d, "particle_shifting")?

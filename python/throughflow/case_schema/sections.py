@@ -191,7 +191,8 @@ class PhysicsSettings(CaseModel):
     density_diffusion: DensityDiffusion | None = None
     heat_conduction: HeatConduction | None = None
     wall_contact: WallContact | None = None
-    wall_density: Literal["kernel_sum", "fluid_referenced", "fluid_shepard"] = Field(
+    wall_density: Literal["kernel_sum", "fluid_referenced", "fluid_shepard",
+                          "fluid_linear"] = Field(
         default="kernel_sum",
         description=("how a wall particle's density follows the fluid: 'kernel_sum' is "
                      "rho_w0 S_w / S_w0, its kernel sum against the initial layout's, whose "
@@ -200,8 +201,10 @@ class PhysicsSettings(CaseModel):
                      "counts the wall part of the sum at the Shepard density of the fluid "
                      "around it, so a uniformly compressed fluid has the wall at its own "
                      "density; 'fluid_shepard' is the Shepard density of that fluid alone, "
-                     "which needs the wall contact force to keep the fluid out (beyond the "
-                     "paper; crates/core/src/boundary/wall.rs)"),
+                     "'fluid_linear' that fluid's density continued linearly to the wall "
+                     "particle (a first-order fit, the Shepard density where the fit would "
+                     "amplify noise); both need the wall contact force to keep the fluid out "
+                     "(beyond the paper; crates/core/src/boundary/wall.rs)"),
         examples=["kernel_sum"])
     particle_shifting: ParticleShifting | None = None
 

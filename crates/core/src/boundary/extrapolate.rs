@@ -259,7 +259,7 @@ fn shepard_weights<const D: usize>(samples: &[RkpmSample<D>], weights: &mut Vec<
 }
 
 /// How much the fit can multiply noise in the samples: sum |w|.
-fn amplification(weights: &[f64]) -> f64 {
+pub(crate) fn amplification(weights: &[f64]) -> f64 {
     weights.iter().map(|w| w.abs()).sum()
 }
 

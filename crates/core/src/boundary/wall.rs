@@ -31,6 +31,21 @@
 //!   rho_f: with the Shepard energy, the fluid's pressure continued into the wall (Adami,
 //!   Hu & Adams 2012 for a wall at rest). It has no restoring pressure of its own (above),
 //!   so it needs the wall contact force to keep the fluid out (tests/walls.rs).
+//!   *The fluid's density continued linearly.* The Shepard density is a zeroth-order
+//!   average over the fluid within 2h of the wall particle, all of it on one side. Where
+//!   the fluid's pressure varies across the wall (at a cylinder's shoulder it rises away
+//!   from the surface, which turns the flow), that average is the fluid's density a
+//!   kernel's reach out, not the density continued to the wall particle. At the shoulder
+//!   the wall's pressure is then above that of the fluid next to it, which pushes the first
+//!   layer off the surface: on the Re = 40 cylinder the fluid stands off the shoulder and
+//!   the rear, and the continued density closes part of that gap
+//!   (validation/cylinder_re40/README.md). `WallDensity::
+//!   FluidLinear` takes the first-order RKPM fit over the fluid around the wall particle,
+//!   evaluated at it, which reproduces a linear density field exactly from the one-sided
+//!   support (the extrapolation the zones use, boundary/extrapolate.rs). Where that fit
+//!   amplifies the fluid's noise by more than `MAX_AMPLIFICATION` (a wall particle deep
+//!   in the body, a sliver of fluid in its support), or gives no positive finite density,
+//!   the Shepard density stands in.
 //! - **Internal energy**: the Shepard average of the fluid's, e_w = sum_f e_f W_wf /
 //!   sum_f W_wf (an adiabatic wall: no heat flux), so p_w = (gamma - 1) rho_w e_w.
 //! - **Velocity**: the wall particles keep the body's (zero) in the store, which continuity
@@ -51,6 +66,7 @@
 use rayon::prelude::*;
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
+use crate::boundary::extrapolate::{amplification, MAX_AMPLIFICATION};
 use crate::correction::{rkpm_weights, RkpmSample};
 
 use crate::kernel::{support, Kernel};
@@ -185,7 +201,8 @@ impl WallKernelSum {
             (WallDensity::FluidReferenced, Some(rho_f)) => {
                 scale * (rho_f / rho_w0 * self.wall + self.fluid_mass)
             }
-            (WallDensity::FluidShepard, Some(rho_f)) => rho_f,
+            // FluidLinear's fallback where its fit is refused (linear_fluid_densities)
+            (WallDensity::FluidShepard | WallDensity::FluidLinear, Some(rho_f)) => rho_f,
             _ => scale * self.total,
         }
     }
@@ -225,5 +242,52 @@ pub fn wall_kernel_sums<const D: usize>(
             }
             Some(sum)
         })
+        .collect()
+}
+
+/// The fluid's density at each wall particle by the first-order RKPM fit over the fluid
+/// (and zone) particles in its support; None for other particles, for walls without fluid
+/// in reach, and where the fit is degenerate, amplifies beyond `MAX_AMPLIFICATION` or
+/// gives no positive finite density (`WallDensity::FluidLinear` then takes the Shepard
+/// density).
+pub fn linear_fluid_densities<const D: usize>(
+    particles: &Particles<D>,
+    neighbors: &NeighborList,
+    sbox: &SearchBox<D>,
+) -> Vec<Option<f64>> {
+    (0..particles.len())
+        .into_par_iter()
+        .map_init(
+            || (Vec::new(), Vec::new(), Vec::new()),
+            |(samples, densities, weights), w| {
+                if particles.kind[w] != ParticleKind::Wall {
+                    return None;
+                }
+                samples.clear();
+                densities.clear();
+                for &b in neighbors.neighbors(w) {
+                    let b = b as usize;
+                    if particles.kind[b] == ParticleKind::Wall {
+                        continue;
+                    }
+                    samples.push(RkpmSample {
+                        offset: sbox.displacement(&particles.x[b], &particles.x[w]),
+                        volume: particles.volume(b),
+                        h: particles.h[w],
+                    });
+                    densities.push(particles.rho[b]);
+                }
+                rkpm_weights(samples, weights).ok()?;
+                if amplification(weights) > MAX_AMPLIFICATION {
+                    return None;
+                }
+                let rho: f64 = weights
+                    .iter()
+                    .zip(densities.iter())
+                    .map(|(a, r)| a * r)
+                    .sum();
+                (rho.is_finite() && rho > 0.0).then_some(rho)
+            },
+        )
         .collect()
 }
