@@ -21,6 +21,7 @@ mod inputs;
 mod pass_times;
 mod reorder;
 mod time_step_watch;
+mod walls;
 
 pub use checkpoint::SimulationState;
 pub use distribution::{ParticleDistribution, CLOSE_PAIR_IN_H};
@@ -35,7 +36,6 @@ use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
 use crate::boundary::conditions::Condition;
 use crate::boundary::lifecycle::{self, Membership};
-use crate::boundary::wall::{linear_fluid_densities, wall_kernel_sums, wall_states};
 use crate::boundary::wall_force::{total_force, wall_particle_forces, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
 
@@ -49,9 +49,7 @@ use crate::physics::particle_factors::ParticleFactors;
 use crate::physics::particle_shifting::apply_shifts;
 use crate::physics::rates::{compute_corrected_rates_into, compute_rates_into, Rate, RateInputs};
 use crate::physics::repulsion::local_spacing;
-use crate::settings::{
-    KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme, WallDensity,
-};
+use crate::settings::{KernelCorrection, PhysicsSettings, SmoothingLength, StepScheme};
 
 /// How many bad particles an error report lists.
 const MAX_REPORTED_PARTICLES: usize = 10;
@@ -526,57 +524,6 @@ impl<const D: usize> Simulation<D> {
                         p.x[i][k] += dt * u[k];
                     }
                 }
-            }
-        }
-    }
-
-    /// Wall particles take the energy and the (viscous) velocity extrapolated from the fluid
-    /// around them, and a density from their kernel sum relative to the initial layout's,
-    /// with its wall part at the fluid's density under `WallDensity::FluidReferenced`, or
-    /// the fluid's density (its Shepard average, or continued linearly) under
-    /// `FluidShepard` and `FluidLinear` (boundary/wall.rs).
-    fn update_walls(&mut self) {
-        let (ids, mirrors) = (&self.particles.id, &self.wall_mirror_offset);
-        let states = wall_states(
-            &self.particles,
-            &self.neighbors,
-            &self.search,
-            &self.sbox,
-            self.settings.kernel,
-            |w| mirrors.get(&ids[w]).copied(),
-        );
-        let sums = wall_kernel_sums(
-            &self.particles,
-            &self.neighbors,
-            &self.sbox,
-            self.settings.kernel,
-        );
-        let linear = (self.settings.wall_density == WallDensity::FluidLinear)
-            .then(|| linear_fluid_densities(&self.particles, &self.neighbors, &self.sbox));
-        let gas = self.settings.gas;
-        let p = &mut self.particles;
-        self.wall_viscous_velocity.resize(p.len(), [0.0; D]);
-        for (i, (state, sum)) in states.into_iter().zip(sums).enumerate() {
-            if let Some(s) = state {
-                self.wall_viscous_velocity[i] = s.v;
-                p.e[i] = s.e;
-            }
-            if let Some(sum) = sum {
-                let id = p.id[i];
-                let scale = *self.wall_density_scale.entry(id).or_insert_with(|| {
-                    // the first evaluation: the layout the wall's density is measured from
-                    self.wall_density0.insert(id, p.rho[i]);
-                    p.rho[i] / sum.total
-                });
-                // absent only after a checkpoint of an older version, which `from_state`
-                // restores under the plain sum alone (it never reads rho_w0)
-                let rho_w0 = self.wall_density0.get(&id).copied().unwrap_or(f64::NAN);
-                p.rho[i] = linear
-                    .as_ref()
-                    .and_then(|densities| densities[i])
-                    .unwrap_or_else(|| sum.density(self.settings.wall_density, rho_w0, scale));
-                p.p[i] = gas.pressure(p.rho[i], p.e[i]);
-                p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
             }
         }
     }
