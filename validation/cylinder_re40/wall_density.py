@@ -36,6 +36,14 @@ from stopped_run import SCALARS, near_wall_cp  # noqa: E402
 FRONT_DEG = 20.0  # "near the front stagnation point": within this angle of it
 
 
+def labelled_run(spec: str) -> tuple[str, Path]:
+    """``LABEL=RUN_DIR`` split into the label and the run folder, or the fix."""
+    label, _, folder = spec.partition("=")
+    if not folder:
+        raise SystemExit(f"'{spec}': give LABEL=RUN_DIR")
+    return label, Path(folder)
+
+
 class Snapshots:
     """The little of a RunResult that ``near_wall_cp`` reads: the case and the snapshots."""
 
@@ -122,10 +130,8 @@ def main() -> None:
     ref = reference()
     rows = []
     for item in args.runs:
-        label, _, folder = item.partition("=")
-        if not folder:
-            raise SystemExit(f"'{item}': give LABEL=RUN_DIR")
-        rows.append(study(label, Path(folder), ref))
+        label, folder = labelled_run(item)
+        rows.append(study(label, folder, ref))
     for row in rows:
         c, f = row["against_reference"], row["figures"]
         print(f"== {row['label']} ({row['wall_density']}): {row['run']}")

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,9 @@ from throughflow.provenance import git_revision
 from throughflow.setups.base import kind_codes
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from wall_density import labelled_run  # noqa: E402  (this folder's LABEL=RUN parsing)
+
 BANDS_DEG = np.arange(0.0, 181.0, 20.0)
 
 
@@ -76,14 +80,12 @@ def main() -> None:
     args = arguments()
     rows = []
     for spec in args.runs:
-        label, _, folder = spec.partition("=")
-        if not folder:
-            raise SystemExit(f"{spec!r}: give LABEL=RUN")
+        label, folder = labelled_run(spec)
         run = load_run(folder)
         if not run.summary:
             raise SystemExit(f"{folder} has no summary.json: give finished runs")
         s = run.summary
-        rows.append({"label": label, "run": folder,
+        rows.append({"label": label, "run": str(folder),
                      **{key: s[key] for key in ("separation_angle_deg", "recirculation_length",
                                                 "cd_mean", "cp_rms_mean",
                                                 "particles_inside_body")},
