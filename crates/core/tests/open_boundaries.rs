@@ -476,3 +476,121 @@ fn zone_particles_end_every_step_in_their_conditions_state() {
         assert!(worst < 1e-13, "{scheme:?}: zone states moved by {worst:e}");
     }
 }
+
+/// A uniform flow in a periodic channel 2 high whose rows are fine (h = 1.3 dx) for
+/// y < 1.4 and coarse (h = 5 dx) above, with a prescribed inlet and outlet as long as the
+/// coarse rows' support: a graded zone in miniature.
+fn graded_channel() -> (Simulation<2>, f64, f64) {
+    let (dx, u, rho, p): (f64, f64, f64, f64) = (0.05, 0.1, 1.0, 1.0);
+    let (fine_h, coarse_h) = (1.3 * dx, 5.0 * dx);
+    let length = 2.0 * coarse_h;
+    let (columns, rows) = (((1.0 + 2.0 * length) / dx).round() as usize, 40);
+    let mut particles = Particles::<2>::new();
+    for i in 0..columns {
+        for j in 0..rows {
+            let y = (j as f64 + 0.5) * dx;
+            particles.push(ParticleInit {
+                x: [-length + (i as f64 + 0.5) * dx, y],
+                v: [u, 0.0],
+                rho,
+                e: p / ((GAMMA - 1.0) * rho),
+                m: rho * dx * dx,
+                h: if y < 1.4 { fine_h } else { coarse_h },
+                kind: ParticleKind::Fluid,
+            });
+        }
+    }
+    let zone = |name: &str, kind, face: f64, normal: f64, condition| Zone {
+        name: name.into(),
+        kind,
+        face_point: [face, 0.0],
+        normal: [normal, 0.0],
+        length,
+        condition,
+    };
+    let zones = vec![
+        zone(
+            "inlet",
+            ZoneKind::Inflow,
+            0.0,
+            1.0,
+            Condition::PrescribedInflow(PrescribedInflow {
+                velocity: [u, 0.0],
+                temperature: TimeSeries::Constant(p / rho),
+            }),
+        ),
+        zone(
+            "outlet",
+            ZoneKind::Outflow,
+            1.0,
+            -1.0,
+            Condition::PrescribedOutflow(PrescribedOutflow {
+                pressure: TimeSeries::Constant(p),
+                extrapolate_others: false,
+            }),
+        ),
+    ];
+    let sbox = SearchBox::new([-1.0, 0.0], [2.0, 2.0], [false, true]).unwrap();
+    let settings = common::settings(KernelCorrection::BonetLok);
+    let sim = Simulation::with_zones(particles, settings, sbox, zones).unwrap();
+    (sim, fine_h, length)
+}
+
+/// The depth of the deepest outflow particle whose y lies in `rows`.
+fn deepest_outflow(sim: &Simulation<2>, rows: std::ops::Range<f64>) -> f64 {
+    let p = sim.particles();
+    (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Outflow && rows.contains(&p.x[i][1]))
+        .map(|i| p.x[i][0] - 1.0)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn fine_rows_of_a_graded_outflow_zone_end_two_hops_from_the_fluid() {
+    let (mut sim, fine_h, length) = graded_channel();
+    let fine_support = 2.0 * fine_h;
+    // Rows far (>= 0.6) from both band edges see fine neighbours only.
+    let middle_fine = 0.5..0.9;
+    assert!(deepest_outflow(&sim, middle_fine.clone()) > length - 0.05);
+    let initial = global_sums(sim.particles());
+    sim.advance(1.0, Some(1)).unwrap();
+    let trimmed = sim.budgets()[1].particles_removed;
+    // The fine rows keep the zone particles the fluid sees and those these see (two
+    // supports), and no more; the coarse rows keep the whole zone.
+    let fine_depth = deepest_outflow(&sim, middle_fine.clone());
+    assert!(
+        fine_depth > fine_support && fine_depth < 2.0 * fine_support + 0.01,
+        "fine rows end {fine_depth} deep; two supports are {}",
+        2.0 * fine_support
+    );
+    let coarse_depth = deepest_outflow(&sim, 1.6..1.9);
+    assert!(
+        coarse_depth > length - 0.06,
+        "coarse rows end {coarse_depth} deep"
+    );
+    assert!(
+        trimmed >= 60,
+        "{trimmed} trimmed: three fine columns of 20 rows at least"
+    );
+    // Two zone lengths of flow later: nothing in the domain noticed, the budget is exact,
+    // and every particle that reached the trimmed depth went.
+    sim.advance(1.0 + 2.0 * length, None).unwrap();
+    let p = sim.particles();
+    let mut worst: f64 = 0.0;
+    for i in 0..p.len() {
+        if p.kind[i] == ParticleKind::Fluid {
+            worst = worst
+                .max((p.p[i] - 1.0).abs())
+                .max((p.v[i][0] - 0.1).abs())
+                .max(p.v[i][1].abs());
+        }
+    }
+    assert!(worst < 1e-12, "the uniform flow drifted by {worst:e}");
+    let fine_depth = deepest_outflow(&sim, middle_fine);
+    assert!(fine_depth < 2.0 * fine_support + 0.01, "{fine_depth}");
+    let budgets = sim.budgets();
+    let now = global_sums(sim.particles());
+    let budget_error = (now.domain_mass - initial.domain_mass)
+        - (budgets[0].mass_through_face - budgets[1].mass_through_face);
+    assert!(budget_error.abs() < 1e-13, "mass budget {budget_error:e}");
+}

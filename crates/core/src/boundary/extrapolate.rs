@@ -135,11 +135,19 @@ pub fn interior_state<const D: usize>(
 /// Whether zone particle `i` has a fluid particle among its neighbours. One that has none
 /// cannot be fitted at its own position and takes the face state at `face_point`.
 pub fn reaches_interior<const D: usize>(interior: &Interior<'_, D>, i: usize) -> bool {
-    interior
-        .neighbors
+    has_fluid_neighbor(interior.particles, interior.neighbors, i)
+}
+
+/// Whether particle `i` has a fluid particle among its neighbours in `neighbors`.
+pub fn has_fluid_neighbor<const D: usize>(
+    particles: &Particles<D>,
+    neighbors: &NeighborList,
+    i: usize,
+) -> bool {
+    neighbors
         .neighbors(i)
         .iter()
-        .any(|&b| interior.particles.kind[b as usize] == ParticleKind::Fluid)
+        .any(|&b| particles.kind[b as usize] == ParticleKind::Fluid)
 }
 
 /// The projection of `x` on the zone's face, face_point + (d - (d . n) n) with

@@ -4,7 +4,8 @@
 //!   particle is born one zone length upstream at the same transverse position, with a copy
 //!   of its state (the condition resets it at the next evaluation).
 //! - A fluid particle that crosses an outflow face becomes an outflow particle; it still
-//!   solves the equations and is removed when it passes the far end of the zone.
+//!   solves the equations and is removed when it passes the far end of the zone, or
+//!   earlier, once it is beyond the fluid's reach by two neighbour hops (below).
 //! - Reverse flow across an outflow face: an outflow particle that moves back into the
 //!   domain becomes fluid again and the crossing is booked as negative outflow.
 //! - Reverse flow across an inflow face (a pressure wave can push the first fluid particles
@@ -13,13 +14,28 @@
 //!   particle (farthest upstream, out of the fluid's reach) is removed and counted in
 //!   `particles_removed`. The zone keeps its count and spacing; the mass budget stays exact
 //!   (zone particles are not domain mass).
+//! - An outflow zone is as long as its coarsest particles' support. In a zone whose rows
+//!   are graded (the Re = 100 cylinder: h from 0.11 D at the centreline to 0.44 D at the
+//!   sides) the fine particles in its far part are neither neighbours of the fluid nor
+//!   neighbours of the zone particles that are, so nothing in the domain depends on them.
+//!   Their state is not held: the condition resets only density, normal velocity and
+//!   pressure, and with that the pair forces between them move them across the flow with
+//!   nothing to push back (the 32 D run carried them at 2-3.7 U, and they set the time
+//!   step 10% below the fluid's). Such a particle is removed where it is, as one that
+//!   passed the far end would be. Two hops, not one: the tangential velocity (and with a
+//!   prescribed outflow the whole velocity and energy) of a zone particle the fluid sees
+//!   is its own evolution, which reads its neighbours. In a zone of uniform h the
+//!   particles two hops away lie beyond the zone's end already, so this removes nothing.
 //! - Anything else that would make a particle vanish is an error naming the particle: an
 //!   inflow particle leaving its zone upstream.
 
 use crate::boundary::budget::ZoneBudget;
+use crate::boundary::extrapolate::has_fluid_neighbor;
 use crate::boundary::zone::{Zone, ZoneKind};
 use crate::error::{ParticleReport, SimError};
 use crate::particles::{ParticleInit, ParticleKind, Particles};
+use rayon::prelude::*;
+use throughflow_neighbors::NeighborList;
 
 /// Zone membership of each particle: `Some(zone index)` for zone particles.
 pub type Membership = Vec<Option<u16>>;
@@ -52,13 +68,40 @@ pub fn classify<const D: usize>(
     }
 }
 
+/// For every particle, whether it is an outflow particle that no fluid particle reaches in
+/// two neighbour hops: neither it nor any of its neighbours has a fluid neighbour.
+pub fn outflow_beyond_reach<const D: usize>(
+    particles: &Particles<D>,
+    neighbors: &NeighborList,
+) -> Vec<bool> {
+    let kind = &particles.kind;
+    let is_outflow = |i: usize| kind[i] == ParticleKind::Outflow;
+    let one_hop: Vec<bool> = (0..particles.len())
+        .into_par_iter()
+        .map(|i| is_outflow(i) && has_fluid_neighbor(particles, neighbors, i))
+        .collect();
+    (0..particles.len())
+        .into_par_iter()
+        .map(|i| {
+            is_outflow(i)
+                && !one_hop[i]
+                && !neighbors.neighbors(i).iter().any(|&b| {
+                    let b = b as usize;
+                    kind[b] == ParticleKind::Fluid || one_hop[b]
+                })
+        })
+        .collect()
+}
+
 /// Apply every transition after a step. Returns an error (and changes nothing) when a
-/// particle would leave in a way that is not allowed.
+/// particle would leave in a way that is not allowed. `beyond_reach` is
+/// `outflow_beyond_reach` of the step's neighbour lists (empty: none is).
 pub fn apply<const D: usize>(
     particles: &mut Particles<D>,
     zones: &[Zone<D>],
     membership: &mut Membership,
     budgets: &mut [ZoneBudget],
+    beyond_reach: &[bool],
     step: u64,
     time: f64,
 ) -> Result<(), SimError> {
@@ -87,7 +130,8 @@ pub fn apply<const D: usize>(
             (ParticleKind::Outflow, Some(z)) => {
                 let zone = &zones[z as usize];
                 let s = zone.signed_distance(&particles.x[i]);
-                if s < -zone.length {
+                let unreached = beyond_reach.get(i).copied().unwrap_or(false);
+                if s < -zone.length || (s < 0.0 && unreached) {
                     remove.push(i);
                 } else if s >= 0.0 {
                     to_fluid.push(i);

@@ -365,11 +365,15 @@ impl<const D: usize> Simulation<D> {
         self.check_state()?;
         clock = self.pass_times.book(Pass::ChecksAndTimeStep, clock);
         if !self.zones.is_empty() {
+            // The lists are this step's, at the drifted positions: the corrected ones differ
+            // by a fraction of dt |v|, where the kernel and its slope are zero.
+            let beyond_reach = lifecycle::outflow_beyond_reach(&self.particles, &self.neighbors);
             lifecycle::apply(
                 &mut self.particles,
                 &self.zones,
                 &mut self.membership,
                 &mut self.budgets,
+                &beyond_reach,
                 self.step_count,
                 self.time,
             )?;
