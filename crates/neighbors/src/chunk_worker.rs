@@ -2,7 +2,9 @@
 //!
 //! For each cell, the candidates of its block are gathered once, sorted by original index,
 //! into a contiguous array shared by every point of the cell (hot in cache). The per-point
-//! loop is then a branch-free filter whose output is already in ascending order.
+//! work is then a branch-free filter whose output is already in ascending order: one loop
+//! that the compiler vectorises marks the candidates in reach, a second one compacts their
+//! indices.
 //!
 //! The block is the 3^D cells around the cell when the cells are as wide as the pair reach
 //! (equal radii). With mixed radii the cells are narrower (see `Grid::build`): the block
@@ -15,13 +17,29 @@ use crate::SearchBox;
 
 /// The points of the block around the current cell, ascending by original index: one
 /// chunk's scratch, kept between builds so that steady-state builds do not allocate.
-#[derive(Default)]
 pub(crate) struct Candidates<const D: usize> {
     /// (original index << 32 | sorted position), sorted.
     keys: Vec<u64>,
-    points: Vec<[f64; D]>,
+    /// The candidates' coordinates, one column per axis, so that the in-reach test runs
+    /// over contiguous f64 (4 candidates per AVX2 instruction).
+    coords: [Vec<f64>; D],
     radii: Vec<f64>,
     ids: Vec<u32>,
+    /// 1 where the candidate is in reach of the current point and is not the point itself,
+    /// else 0.
+    in_reach: Vec<u32>,
+}
+
+impl<const D: usize> Default for Candidates<D> {
+    fn default() -> Self {
+        Self {
+            keys: Vec::new(),
+            coords: std::array::from_fn(|_| Vec::new()),
+            radii: Vec::new(),
+            ids: Vec::new(),
+            in_reach: Vec::new(),
+        }
+    }
 }
 
 /// Read-only view of a finished counting sort, shared by the parallel chunk workers.
@@ -114,15 +132,18 @@ impl<const D: usize> CellView<'_, D> {
         }
         // Amortised over all points of the cell; cheaper than sorting each point's hits.
         c.keys.sort_unstable();
-        c.points.clear();
         c.radii.clear();
         c.ids.clear();
+        c.coords.iter_mut().for_each(Vec::clear);
         for &key in &c.keys {
             let t = (key & u64::from(u32::MAX)) as usize;
-            c.points.push(self.points[t]);
+            for (column, &x) in c.coords.iter_mut().zip(&self.points[t]) {
+                column.push(x);
+            }
             c.radii.push(self.radii[t]);
             c.ids.push((key >> 32) as u32);
         }
+        c.in_reach.resize(c.ids.len(), 0);
         reach
     }
 
@@ -138,33 +159,121 @@ impl<const D: usize> CellView<'_, D> {
         &self,
         s: usize,
         uniform_radius: f64,
-        c: &Candidates<D>,
+        c: &mut Candidates<D>,
         out: &mut [u32],
     ) -> usize {
-        let (xi, ri, i) = (&self.points[s], self.radii[s], self.order[s]);
-        let uniform_reach = 0.5 * (uniform_radius + uniform_radius);
-        let uniform_reach_sq = uniform_reach * uniform_reach;
+        if IMAGE {
+            self.mark_in_reach_with_image::<UNIFORM>(s, uniform_radius, c);
+        } else {
+            self.mark_in_reach::<UNIFORM>(s, uniform_radius, c);
+        }
         let mut hits = 0;
-        for ((xj, &rj), &j) in c.points.iter().zip(&c.radii).zip(&c.ids) {
-            let mut dist_sq = 0.0;
-            for axis in 0..D {
-                let delta = xi[axis] - xj[axis];
-                let d = if IMAGE && self.sbox.periodic[axis] {
-                    minimum_image(delta, self.sbox.hi[axis] - self.sbox.lo[axis])
-                } else {
-                    delta
-                };
-                dist_sq += d * d;
-            }
-            let reach_sq = if UNIFORM {
-                uniform_reach_sq
-            } else {
-                let reach = 0.5 * (ri + rj);
-                reach * reach
-            };
+        for (&j, &in_reach) in c.ids.iter().zip(&c.in_reach) {
             out[hits] = j;
-            hits += usize::from((dist_sq < reach_sq) & (j != i));
+            hits += in_reach as usize;
         }
         hits
+    }
+
+    /// `c.in_reach` for a block that needs no periodic image: plain differences over the
+    /// coordinate columns, a loop without branches or gathers, so it is vectorised.
+    #[inline]
+    fn mark_in_reach<const UNIFORM: bool>(
+        &self,
+        s: usize,
+        uniform_radius: f64,
+        c: &mut Candidates<D>,
+    ) {
+        self.mark_with::<UNIFORM>(s, uniform_radius, c, |_, delta| delta);
+    }
+
+    /// `c.in_reach` for a block that wraps a periodic axis: the nearest image per pair.
+    fn mark_in_reach_with_image<const UNIFORM: bool>(
+        &self,
+        s: usize,
+        uniform_radius: f64,
+        c: &mut Candidates<D>,
+    ) {
+        let sbox = self.sbox;
+        self.mark_with::<UNIFORM>(s, uniform_radius, c, |axis, delta| {
+            if sbox.periodic[axis] {
+                minimum_image(delta, sbox.hi[axis] - sbox.lo[axis])
+            } else {
+                delta
+            }
+        });
+    }
+
+    /// The marking loop, with `component(axis, x_i - x_j)` the pair's displacement there.
+    #[inline(always)]
+    fn mark_with<const UNIFORM: bool>(
+        &self,
+        s: usize,
+        uniform_radius: f64,
+        c: &mut Candidates<D>,
+        component: impl Fn(usize, f64) -> f64,
+    ) {
+        let query = self.query(s, uniform_radius);
+        let (columns, radii, ids, flags) = c.columns_and_flags();
+        for (k, flag) in flags.iter_mut().enumerate() {
+            let mut dist_sq = 0.0;
+            for axis in 0..D {
+                let d = component(axis, query.x[axis] - columns[axis][k]);
+                dist_sq += d * d;
+            }
+            *flag = query.flag::<UNIFORM>(dist_sq, radii[k], ids[k]);
+        }
+    }
+
+    #[inline]
+    fn query(&self, s: usize, uniform_radius: f64) -> Query<'_, D> {
+        let uniform_reach = 0.5 * (uniform_radius + uniform_radius);
+        Query {
+            x: &self.points[s],
+            radius: self.radii[s],
+            id: self.order[s],
+            uniform_reach_sq: uniform_reach * uniform_reach,
+        }
+    }
+}
+
+/// The point whose neighbours are being filtered.
+struct Query<'a, const D: usize> {
+    x: &'a [f64; D],
+    radius: f64,
+    /// Its original index (it is among its own candidates).
+    id: u32,
+    /// The pair reach squared when every radius is the same.
+    uniform_reach_sq: f64,
+}
+
+impl<const D: usize> Query<'_, D> {
+    /// 1 when a candidate at squared distance `dist_sq`, of radius `radius` and original
+    /// index `id`, is a neighbour, else 0.
+    #[inline]
+    fn flag<const UNIFORM: bool>(&self, dist_sq: f64, radius: f64, id: u32) -> u32 {
+        let reach_sq = if UNIFORM {
+            self.uniform_reach_sq
+        } else {
+            let reach = 0.5 * (self.radius + radius);
+            reach * reach
+        };
+        u32::from(dist_sq < reach_sq) & u32::from(id != self.id)
+    }
+}
+
+impl<const D: usize> Candidates<D> {
+    /// The coordinate columns, radii and ids, all of one length, beside the flags to fill.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    fn columns_and_flags(&mut self) -> ([&[f64]; D], &[f64], &[u32], &mut [u32]) {
+        let m = self.in_reach.len();
+        let columns = std::array::from_fn(|axis| &self.coords[axis][..m]);
+        (
+            columns,
+            &self.radii[..m],
+            &self.ids[..m],
+            &mut self.in_reach[..],
+        )
     }
 }
