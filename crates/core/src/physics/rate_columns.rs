@@ -127,7 +127,12 @@ impl<const D: usize> TermColumns<D> {
         let fa = &inputs.factors[a];
         self.resize(batch.len());
         match correction {
-            Some(corr) => self.kinematics(fa, batch, |w, raw| corr.gradient(w, raw)),
+            Some(corr) => {
+                // A copy on the stack: the loop's stores cannot alias it, so its fields stay
+                // in registers and the loop is vectorised.
+                let corr = *corr;
+                self.kinematics(fa, batch, |w, raw| corr.gradient(w, raw))
+            }
             None => self.kinematics(fa, batch, |_, raw| *raw),
         }
         self.models(inputs, fa, batch);
@@ -154,6 +159,7 @@ impl<const D: usize> TermColumns<D> {
             &batch.pressure_half_b[..n],
         );
         let grad: [&mut [f64]; D] = self.grad.each_mut().map(|c| &mut c[..n]);
+        let (v_a, pressure_half_a) = (fa.v, fa.pressure_half);
         let (du_dot_grad, du_dot_dx, inverse_softened, pressure) = (
             &mut self.du_dot_grad[..n],
             &mut self.du_dot_dx[..n],
@@ -163,8 +169,8 @@ impl<const D: usize> TermColumns<D> {
         for k in 0..n {
             let raw: Vector<D> = std::array::from_fn(|i| grad_w[i][k]);
             let g = gradient(w[k], &raw);
-            let du: Vector<D> = std::array::from_fn(|i| fa.v[i] - v_b[i][k]);
-            let du_viscous: Vector<D> = std::array::from_fn(|i| fa.v[i] - v_viscous_b[i][k]);
+            let du: Vector<D> = std::array::from_fn(|i| v_a[i] - v_b[i][k]);
+            let du_viscous: Vector<D> = std::array::from_fn(|i| v_a[i] - v_viscous_b[i][k]);
             let d: Vector<D> = std::array::from_fn(|i| dx[i][k]);
             for i in 0..D {
                 grad[i][k] = g[i];
@@ -172,7 +178,7 @@ impl<const D: usize> TermColumns<D> {
             du_dot_grad[k] = dot(&du, &g);
             du_dot_dx[k] = dot(&du_viscous, &d);
             inverse_softened[k] = 1.0 / (r_squared[k] + ETA_SQUARED_OVER_H_SQUARED * h[k] * h[k]);
-            pressure[k] = pressure_factor(fa.pressure_half, pressure_half_b[k]);
+            pressure[k] = pressure_factor(pressure_half_a, pressure_half_b[k]);
         }
     }
 
