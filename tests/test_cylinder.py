@@ -18,7 +18,7 @@ SUMMARY_KEYS = {"cd_mean", "cd_pressure", "cd_viscous", "cl_mean", "cl_rms",
                 "recirculation_length", "separation_angle_deg", "cp_theta", "cp_rms_mean",
                 "particles_inside_body", "particles_past_wall_ring", "mass_budget_error",
                 "steady", "cp_theta_traction", "cp_theta_quadratic",
-                "separation_angle_shear_deg"}
+                "separation_angle_shear_deg", "inlet_velocity_mean"}
 NO_FILES = ["output.snapshots=false", "output.paraview=false", "output.plots=false"]
 
 
@@ -55,9 +55,16 @@ def test_the_particles_and_zones_follow_the_geometry() -> None:
     assert inlet["face_point"] == [-5.0, 0.0] and inlet["normal"] == [1.0, 0.0]
     assert outlet["face_point"] == [10.0, 0.0] and outlet["normal"] == [-1.0, 0.0]
     assert inlet["condition"]["type"] == "giles_inflow"
+    assert inlet["condition"]["sigma"] == 0.0  # the paper's non-reflecting inlet by default
     assert state.domain["periodic"] == [False, True]
     ref = cylinder.reference_state(case)
     assert ref["a"] == pytest.approx(10.0) and ref["Re"] == pytest.approx(40.0)
+
+
+def test_the_relaxed_inlet_reaches_the_core() -> None:
+    case = short("cylinder_re40_nonreflecting", "setup.inflow_sigma=0.5")
+    inlet = case.setup_spec.make_initial(case).zones[0]["condition"]
+    assert inlet["sigma"] == 0.5 and inlet["relaxation_length"] == pytest.approx(15.0)
 
 
 def test_a_missing_viscosity_is_named_with_the_fix() -> None:
@@ -234,3 +241,9 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
     cp_quadratic = {row[0]: row[1] for row in summary["cp_theta_quadratic"]}
     assert cp_quadratic[0.0] - cp_quadratic[90.0] > 1.0
     assert 1.0 < summary["cd_mean"] < 4.0
+    # the free stream the body saw: set exactly by a prescribed inlet, free to drift (by
+    # under a percent once steady) at a non-reflecting one
+    if name == "cylinder_re40_prescribed":
+        assert summary["inlet_velocity_mean"] == pytest.approx(1.0, abs=1e-12)
+    else:
+        assert 0.95 < summary["inlet_velocity_mean"] < 1.05

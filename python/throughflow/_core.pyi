@@ -6,7 +6,7 @@ structures of ``throughflow-core`` and back. All validation with helpful message
 ranges and raises ``ValueError`` (bad input) or ``SimulationError`` (the run failed).
 """
 
-from typing import Any, Literal, TypedDict
+from typing import Any, Literal, NotRequired, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -148,13 +148,17 @@ class SupersonicOutflowCondition(TypedDict):
     type: Literal["supersonic_outflow"]
 
 class GilesInflowCondition(TypedDict):
-    """Giles non-reflecting inflow: J1 = J2 = 0, J3 from the interior."""
+    """Giles non-reflecting inflow: J1 = J2 = 0, J3 from the interior; with sigma > 0 J2
+    relaxes so that the zone's mean velocity tends to the reference
+    (dJ2/dt = -sigma (1 - M^2) a / relaxation_length rho a (u_zone - u_ref))."""
 
     type: Literal["giles_inflow"]
     reference_density: TimeSeries
     reference_velocity: TimeSeries  # along the flow direction (the zone normal)
     reference_pressure: TimeSeries
     tangential_velocity: list[float]  # the components across the normal, set
+    sigma: NotRequired[float]  # >= 0; absent or 0 is non-reflecting
+    relaxation_length: NotRequired[float]  # > 0 when sigma > 0 (the domain length)
 
 class GilesOutflowCondition(TypedDict):
     """Giles non-reflecting outflow (J3 = 0) or, with sigma > 0, partially reflecting

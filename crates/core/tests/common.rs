@@ -3,6 +3,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use throughflow_core::boundary::{Condition, Zone, ZoneKind};
 use throughflow_core::eos::IdealGas;
 use throughflow_core::settings::{
     KernelCorrection, PhysicsSettings, SmoothingLength, TimeStepControl,
@@ -61,4 +62,25 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         time_step: TimeStepControl::default(),
         duct: None,
     }
+}
+
+/// An inlet at x = 0 and an outlet at x = `domain`, both `length` long.
+pub fn channel_zones(
+    length: f64,
+    domain: f64,
+    inflow: Condition<1>,
+    outflow: Condition<1>,
+) -> Vec<Zone<1>> {
+    let zone = |name: &str, kind, face, normal, condition| Zone {
+        name: name.into(),
+        kind,
+        face_point: [face],
+        normal: [normal],
+        length,
+        condition,
+    };
+    vec![
+        zone("inlet", ZoneKind::Inflow, 0.0, 1.0, inflow),
+        zone("outlet", ZoneKind::Outflow, domain, -1.0, outflow),
+    ]
 }

@@ -15,29 +15,8 @@ use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulat
 
 const GAMMA: f64 = 1.4;
 
-/// An inlet at x = 0 and an outlet at x = `domain`, both `length` long.
-fn channel_zones(
-    length: f64,
-    domain: f64,
-    inflow: Condition<1>,
-    outflow: Condition<1>,
-) -> Vec<Zone<1>> {
-    let zone = |name: &str, kind, face, normal, condition| Zone {
-        name: name.into(),
-        kind,
-        face_point: [face],
-        normal: [normal],
-        length,
-        condition,
-    };
-    vec![
-        zone("inlet", ZoneKind::Inflow, 0.0, 1.0, inflow),
-        zone("outlet", ZoneKind::Outflow, domain, -1.0, outflow),
-    ]
-}
-
 fn zones_1d(length: f64, domain: f64, u: f64, t: f64, p: f64) -> Vec<Zone<1>> {
-    channel_zones(
+    common::channel_zones(
         length,
         domain,
         Condition::PrescribedInflow(PrescribedInflow {
@@ -426,13 +405,10 @@ fn giles_channel(scheme: StepScheme) -> (Simulation<1>, Vec<Zone<1>>) {
         velocity: TimeSeries::Constant(u),
         pressure: TimeSeries::Constant(1.0),
     };
-    let zones = channel_zones(
+    let zones = common::channel_zones(
         length,
         1.0,
-        Condition::GilesInflow(GilesInflow {
-            reference: reference(),
-            tangential_velocity: [0.0],
-        }),
+        Condition::GilesInflow(GilesInflow::non_reflecting(reference(), [0.0])),
         Condition::GilesOutflow(GilesOutflow {
             reference: reference(),
             sigma: 0.0,

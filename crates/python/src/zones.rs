@@ -20,6 +20,13 @@ fn float(d: &Bound<'_, PyDict>, key: &str, ctx: &str) -> PyResult<f64> {
         .map_err(|_| PyValueError::new_err(format!("{ctx}: '{key}' must be a number")))
 }
 
+fn optional_float(d: &Bound<'_, PyDict>, key: &str, ctx: &str) -> PyResult<Option<f64>> {
+    match d.get_item(key)? {
+        Some(_) => float(d, key, ctx).map(Some),
+        None => Ok(None),
+    }
+}
+
 fn vector<const D: usize>(d: &Bound<'_, PyDict>, key: &str, ctx: &str) -> PyResult<[f64; D]> {
     let v: Vec<f64> = get(d, key, ctx)?
         .extract()
@@ -92,6 +99,10 @@ fn condition<const D: usize>(d: &Bound<'_, PyDict>, ctx: &str) -> PyResult<Condi
         "giles_inflow" => Condition::GilesInflow(GilesInflow {
             reference: reference(d, ctx)?,
             tangential_velocity: vector::<D>(d, "tangential_velocity", ctx)?,
+            // Optional: without them the paper's non-reflecting inflow.
+            sigma: optional_float(d, "sigma", ctx)?.unwrap_or(0.0),
+            relaxation_length: optional_float(d, "relaxation_length", ctx)?.unwrap_or(0.0),
+            incoming: 0.0,
         }),
         "giles_outflow" => Condition::GilesOutflow(GilesOutflow {
             reference: reference(d, ctx)?,

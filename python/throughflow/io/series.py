@@ -13,9 +13,11 @@ AXES = "xyz"
 
 
 # Per-zone columns, "<zone name>.<field>": cumulative transfers through the zone's face (net of
-# reverse crossings), births, removals and the particles in the zone at the output time.
+# reverse crossings), births, removals, the particles in the zone at the output time and their
+# mean velocity along the flow direction (into the domain at an inlet) and mean pressure.
 ZONE_FIELDS = ("mass_through_face", "particles_through_face", "particles_born",
-               "particles_removed", "particles_in_zone")
+               "particles_removed", "particles_in_zone", "mean_normal_velocity",
+               "mean_pressure")
 
 # How evenly the fluid is spread (crates/core/src/simulation/distribution.rs): the closest
 # pair of fluid particles over their mean h, and the pairs closer than 0.05 h (clumped).
@@ -64,8 +66,8 @@ def diagnostics_row(
     if zones:
         row["domain_mass"] = diagnostics["domain_mass"]
         for zone in zones:
-            for field in ZONE_FIELDS:
-                row[f"{zone['name']}.{field}"] = zone[field]
+            for field in ZONE_FIELDS:  # a record from before the mean state holds none
+                row[f"{zone['name']}.{field}"] = zone.get(field, float("nan"))
     if walls:
         force, impulse = diagnostics["wall_force"], diagnostics["wall_impulse"]
         for part in WALL_FORCE_PARTS:

@@ -101,6 +101,12 @@ class CylinderParams(CaseModel):
     sigma: float = Field(default=0.25, ge=0,
                          description='the outlet relaxation coefficient of '
                                      '"partially_reflecting"', examples=[0.25])
+    inflow_sigma: float = Field(
+        default=0.0, ge=0,
+        description='with "giles" or "partially_reflecting": the Poinsot-Lele relaxation of '
+                    "the inlet's mean velocity toward the free stream (0: the paper's "
+                    "non-reflecting inlet, whose through-flow settles below U by the drag's "
+                    "pressure drop over 2 rho a; beyond the paper)", examples=[0.25])
     outflow_others: Literal["evolved", "extrapolated"] = Field(
         default="extrapolated",
         description='with "prescribed": the outlet particles\' density and velocity, their '
@@ -308,9 +314,12 @@ def zone_settings(case: Case) -> list[dict[str, Any]]:
                    "extrapolate_others": params.outflow_others == "extrapolated"}
     else:
         sigma = params.sigma if params.boundaries == "partially_reflecting" else 0.0
-        inflow = {"type": "giles_inflow", "tangential_velocity": [0.0, 0.0], **reference}
+        relaxation_length = (params.outflow_x - params.inflow_x) * D
+        inflow = {"type": "giles_inflow", "tangential_velocity": [0.0, 0.0],
+                  "sigma": params.inflow_sigma, "relaxation_length": relaxation_length,
+                  **reference}
         outflow = {"type": "giles_outflow", "sigma": sigma,
-                   "relaxation_length": (params.outflow_x - params.inflow_x) * D, **reference}
+                   "relaxation_length": relaxation_length, **reference}
     return [
         {"name": "inlet", "kind": "inflow", "face_point": [params.inflow_x * D, 0.0],
          "normal": [1.0, 0.0], "length": length, "condition": inflow},

@@ -297,6 +297,20 @@ def wake_hole(result: RunResult) -> float | None:
     return largest_empty_circle(x, region, dx).radius / dx
 
 
+def inlet_velocity_mean(result: RunResult, start: float) -> float | None:
+    """The inlet zone particles' mean velocity into the domain over U, averaged over the
+    outputs from ``start``: the free stream the body saw. A non-reflecting inlet lets it
+    drift below 1 by the drag's pressure drop (``docs/boundaries.md``, "Relaxed inflow")."""
+    u_inf = reference_state(result.case)["u"]
+    values = [zone["mean_normal_velocity"] / u_inf
+              for row, core in zip(result.diagnostics, result.core_diagnostics, strict=True)
+              if row["t"] >= start
+              for zone in core["zones"]
+              if zone["kind"] == "inflow" and math.isfinite(zone.get("mean_normal_velocity",
+                                                                     math.nan))]
+    return float(np.mean(values)) if values else None
+
+
 def summarize(result: RunResult) -> dict[str, Any]:
     case = result.case
     params: CylinderParams = case.setup
@@ -332,6 +346,7 @@ def summarize(result: RunResult) -> dict[str, Any]:
         particles_past_wall_ring=past,
         min_fluid_radius=closest,
         mass_budget_error=mass_budget(result),
+        inlet_velocity_mean=inlet_velocity_mean(result, start),
         cd_history=np.column_stack([history["t"], history["cd"], history["cl"]]).tolist(),
         zones=[{"name": z["name"], "kind": z["kind"], **{key: z[key] for key in ZONE_COUNTS}}
                for z in last["zones"]],

@@ -34,7 +34,7 @@ use std::time::Instant;
 
 use throughflow_neighbors::{NeighborList, NeighborSearch, SearchBox};
 
-use crate::boundary::conditions::Condition;
+use crate::boundary::conditions::{Condition, ZoneMean};
 use crate::boundary::lifecycle::{self, Membership};
 use crate::boundary::wall_force::{total_force, wall_particle_forces, WallForce};
 use crate::boundary::{Zone, ZoneBudget};
@@ -377,7 +377,7 @@ impl<const D: usize> Simulation<D> {
                 self.step_count,
                 self.time,
             )?;
-            self.relax_outflows(dt);
+            self.relax_zones(dt);
             self.check_particle_count()?;
             // A domain that drained empty has nothing left to compute: say so, not run on.
             if !self.particles.kind.contains(&ParticleKind::Fluid) {
@@ -532,26 +532,46 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Advance the partially reflecting outflows from their zone-mean state.
-    fn relax_outflows(&mut self, dt: f64) {
+    /// Advance the relaxed Giles conditions (inflow and outflow) from their zone-mean state.
+    fn relax_zones(&mut self, dt: f64) {
         for (z, zone) in self.zones.iter_mut().enumerate() {
             let direction = zone.flow_direction();
-            if let Condition::GilesOutflow(c) = &mut zone.condition {
-                let p = &self.particles;
-                let (mut n, mut sp, mut sm, mut sa) = (0usize, 0.0, 0.0, 0.0);
-                for i in 0..p.len() {
-                    if self.membership[i] == Some(z as u16) {
-                        let u = crate::vector::dot(&p.v[i], &direction);
-                        n += 1;
-                        sp += p.p[i];
-                        sa += p.c[i];
-                        sm += u / p.c[i].max(f64::MIN_POSITIVE);
-                    }
+            let relaxed = match &zone.condition {
+                Condition::GilesInflow(c) => c.sigma > 0.0,
+                Condition::GilesOutflow(c) => c.sigma > 0.0,
+                _ => false,
+            };
+            if !relaxed {
+                continue;
+            }
+            let p = &self.particles;
+            let (mut n, mut sp, mut su, mut sr, mut sm, mut sa) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for i in 0..p.len() {
+                if self.membership[i] == Some(z as u16) {
+                    let u = crate::vector::dot(&p.v[i], &direction);
+                    n += 1;
+                    sp += p.p[i];
+                    su += u;
+                    sr += p.rho[i];
+                    sa += p.c[i];
+                    sm += u / p.c[i].max(f64::MIN_POSITIVE);
                 }
-                if n > 0 {
-                    let nf = n as f64;
-                    c.relax(dt, self.time, sp / nf, sm / nf, sa / nf);
-                }
+            }
+            if n == 0 {
+                continue;
+            }
+            let nf = n as f64;
+            let mean = ZoneMean {
+                pressure: sp / nf,
+                velocity: su / nf,
+                rho: sr / nf,
+                mach: sm / nf,
+                a: sa / nf,
+            };
+            match &mut zone.condition {
+                Condition::GilesInflow(c) => c.relax(dt, self.time, &mean),
+                Condition::GilesOutflow(c) => c.relax(dt, self.time, &mean),
+                _ => {}
             }
         }
     }

@@ -6,11 +6,20 @@
 //! p - p_ref = (J2 + J3) / 2. u is the velocity along the zone's flow direction; a and rho
 //! in the coefficients are the local values of the state the J's are taken from.
 //!
-//! Inflow: J1 = J2 = 0, J3 from the interior; tangential velocity set to the reference.
+//! Inflow: J1 = 0, J2 = 0 (non-reflecting) or, with sigma > 0, relaxed so that the zone's
+//! mean normal velocity tends to u_ref, dJ2/dt = -K rho a (u_zone - u_ref); J3 from the
+//! interior; tangential velocity set to the reference.
 //! Outflow: J1, J2 from the interior, J3 = 0 (non-reflecting) or, with sigma > 0, the
 //! partially reflecting outflow of Poinsot & Lele (1992): J3 relaxes so that the mean
-//! pressure of the zone tends to p_ref, dJ3/dt = -K (p_zone - p_ref),
-//! K = sigma (1 - M^2) a / length; sigma = 0 is the Giles outflow.
+//! pressure of the zone tends to p_ref, dJ3/dt = -K (p_zone - p_ref).
+//! Both: K = sigma (1 - M^2) a / length; sigma = 0 is Giles's condition.
+//!
+//! Why an inflow may want sigma > 0: with both faces non-reflecting nothing pins the mean
+//! state. The pressure drop the body's drag makes across the domain is shared between the
+//! faces as J2 = 0 at the inflow and J3 = 0 at the outflow allow, and the through-flow
+//! settles below u_ref by about (p_in - p_out) / (2 rho a): 0.75% of U on the Re = 40
+//! cylinder at 8 D and M = 0.1. The relaxation holds the mean at u_ref and is still
+//! non-reflecting for waves faster than 1/K.
 
 use super::{require_positive, ConditionContext, ZoneParticleState};
 use crate::boundary::extrapolate::InteriorState;
@@ -43,6 +52,18 @@ impl GilesReference {
         require_positive(zone, "reference density", self.density.at(0.0))?;
         require_positive(zone, "reference pressure", self.pressure.at(0.0))
     }
+}
+
+/// A zone's particles' mean state, which the relaxed conditions steer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZoneMean {
+    pub pressure: f64,
+    /// Along the zone's flow direction.
+    pub velocity: f64,
+    pub rho: f64,
+    /// The mean of u / a, u along the flow direction.
+    pub mach: f64,
+    pub a: f64,
 }
 
 /// The three characteristic variables of a state about the reference.
@@ -104,16 +125,62 @@ fn rebuild<const D: usize>(
     }
 }
 
+/// The Poinsot-Lele rate K = sigma (1 - M^2) a / length from the zone-mean Mach number and
+/// sound speed.
+fn relaxation_rate(sigma: f64, length: f64, mean_mach: f64, mean_a: f64) -> f64 {
+    sigma * (1.0 - mean_mach * mean_mach).max(0.0) * mean_a / length
+}
+
+fn validate_relaxation(zone: &str, sigma: f64, length: f64) -> Result<(), SimError> {
+    if !(sigma >= 0.0 && sigma.is_finite()) {
+        return Err(SimError::InvalidInput(format!(
+            "zone '{zone}': sigma = {sigma} must be >= 0 (0 = non-reflecting)"
+        )));
+    }
+    if sigma > 0.0 {
+        require_positive(zone, "relaxation_length", length)?;
+    }
+    Ok(())
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct GilesInflow<const D: usize> {
     pub reference: GilesReference,
     /// Velocity components across the flow direction, set at the inflow.
     pub tangential_velocity: Vector<D>,
+    /// Relaxation coefficient of the mean velocity; 0 is the non-reflecting Giles inflow.
+    pub sigma: f64,
+    /// Length scale of the relaxation (the domain length).
+    pub relaxation_length: f64,
+    /// The incoming characteristic J2; evolves only when sigma > 0.
+    pub incoming: f64,
 }
 
 impl<const D: usize> GilesInflow<D> {
+    /// The paper's inflow: J2 = 0 throughout.
+    pub fn non_reflecting(reference: GilesReference, tangential_velocity: Vector<D>) -> Self {
+        Self {
+            reference,
+            tangential_velocity,
+            sigma: 0.0,
+            relaxation_length: 0.0,
+            incoming: 0.0,
+        }
+    }
+
     pub fn validate(&self, zone: &str) -> Result<(), SimError> {
-        self.reference.validate(zone)
+        self.reference.validate(zone)?;
+        validate_relaxation(zone, self.sigma, self.relaxation_length)
+    }
+
+    /// Advance the incoming characteristic over `dt` from the zone's mean normal velocity,
+    /// density, Mach number and sound speed; nothing happens with sigma = 0.
+    pub fn relax(&mut self, dt: f64, time: f64, mean: &ZoneMean) {
+        if self.sigma > 0.0 {
+            let k = relaxation_rate(self.sigma, self.relaxation_length, mean.mach, mean.a);
+            let error = mean.velocity - self.reference.velocity.at(time);
+            self.incoming -= dt * k * mean.rho * mean.a * error;
+        }
     }
 
     pub fn apply(
@@ -129,7 +196,7 @@ impl<const D: usize> GilesInflow<D> {
         let measured = characteristics(s.rho, u, s.p, a, reference);
         let j = Characteristics {
             j1: 0.0,
-            j2: 0.0,
+            j2: self.incoming,
             j3: measured.j3,
         };
         let (rho, u, p) = primitives(j, s.rho, a, reference);
@@ -151,16 +218,7 @@ pub struct GilesOutflow {
 impl GilesOutflow {
     pub fn validate(&self, zone: &str) -> Result<(), SimError> {
         self.reference.validate(zone)?;
-        if !(self.sigma >= 0.0 && self.sigma.is_finite()) {
-            return Err(SimError::InvalidInput(format!(
-                "zone '{zone}': sigma = {} must be >= 0 (0 = non-reflecting)",
-                self.sigma
-            )));
-        }
-        if self.sigma > 0.0 {
-            require_positive(zone, "relaxation_length", self.relaxation_length)?;
-        }
-        Ok(())
+        validate_relaxation(zone, self.sigma, self.relaxation_length)
     }
 
     pub fn apply<const D: usize>(
@@ -189,11 +247,10 @@ impl GilesOutflow {
 
     /// Advance the incoming characteristic over `dt` from the zone's mean pressure, Mach
     /// number and sound speed (Poinsot & Lele relaxation); nothing happens with sigma = 0.
-    pub fn relax(&mut self, dt: f64, time: f64, mean_pressure: f64, mean_mach: f64, mean_a: f64) {
+    pub fn relax(&mut self, dt: f64, time: f64, mean: &ZoneMean) {
         if self.sigma > 0.0 {
-            let k = self.sigma * (1.0 - mean_mach * mean_mach).max(0.0) * mean_a
-                / self.relaxation_length;
-            self.incoming -= dt * k * (mean_pressure - self.reference.pressure.at(time));
+            let k = relaxation_rate(self.sigma, self.relaxation_length, mean.mach, mean.a);
+            self.incoming -= dt * k * (mean.pressure - self.reference.pressure.at(time));
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::eos::IdealGas;
 use crate::error::SimError;
 use crate::vector::Vector;
 
-pub use characteristic::{GilesInflow, GilesOutflow, GilesReference};
+pub use characteristic::{GilesInflow, GilesOutflow, GilesReference, ZoneMean};
 pub use prescribed::{PrescribedInflow, PrescribedOutflow};
 pub use total::{SupersonicInflow, TotalInflow};
 
@@ -47,7 +47,8 @@ pub enum Condition<const D: usize> {
     SupersonicInflow(SupersonicInflow),
     /// Supersonic outflow: nothing set; the equations are solved in the zone.
     SupersonicOutflow,
-    /// Giles (1990) non-reflecting inflow, paper section 5: J1 = J2 = 0, J3 from inside.
+    /// Giles (1990) non-reflecting inflow, paper section 5: J1 = J2 = 0, J3 from inside;
+    /// with sigma > 0 J2 relaxes to hold the mean velocity at the reference.
     GilesInflow(GilesInflow<D>),
     /// Giles non-reflecting outflow (J3 = 0), or partially reflecting with sigma > 0.
     GilesOutflow(GilesOutflow),
@@ -93,9 +94,11 @@ impl<const D: usize> Condition<D> {
     }
 
     /// The part of the condition that evolves during a run (a checkpoint holds it): the
-    /// incoming characteristic of a partially reflecting outflow; nothing for the others.
+    /// incoming characteristic of a Giles inflow or outflow (it moves when relaxed); nothing
+    /// for the others.
     pub fn evolving_state(&self) -> Vec<f64> {
         match self {
+            Condition::GilesInflow(c) => vec![c.incoming],
             Condition::GilesOutflow(c) => vec![c.incoming],
             _ => Vec::new(),
         }
@@ -103,6 +106,11 @@ impl<const D: usize> Condition<D> {
 
     /// Put back what `evolving_state` returned; a wrong length says what was expected.
     pub fn restore_evolving_state(&mut self, values: &[f64]) -> Result<(), String> {
+        // A checkpoint from before the relaxed inflow holds nothing for a Giles inflow,
+        // whose J2 was then always 0 (what the condition starts with).
+        if values.is_empty() && matches!(self, Condition::GilesInflow(_)) {
+            return Ok(());
+        }
         let expected = self.evolving_state().len();
         if values.len() != expected {
             return Err(format!(
@@ -111,8 +119,10 @@ impl<const D: usize> Condition<D> {
                 values.len()
             ));
         }
-        if let Condition::GilesOutflow(c) = self {
-            c.incoming = values[0];
+        match self {
+            Condition::GilesInflow(c) => c.incoming = values[0],
+            Condition::GilesOutflow(c) => c.incoming = values[0],
+            _ => {}
         }
         Ok(())
     }
