@@ -11,7 +11,7 @@ reference (inlet) pressure of the case.
 Usage (from the repository root)::
 
     python validation/cylinder_re40/through_flow.py paper=runs/re40 relaxed=runs/re40_relaxed \\
-        --from 60 --out validation/cylinder_re40/through_flow.json
+        --out validation/cylinder_re40/through_flow.json
 """
 
 from __future__ import annotations
@@ -37,8 +37,9 @@ HALF_WIDTH = 0.15  # D: the strip about each station
 def arguments() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", metavar="LABEL=RUN", help="cylinder runs")
-    parser.add_argument("--from", dest="start", type=float, required=True,
-                        help="average the snapshots from this t (D/U) on")
+    parser.add_argument("--from", dest="start", type=float,
+                        help="average the snapshots from this t (D/U) on (default: each "
+                             "run's setup.average_from)")
     parser.add_argument("--stations", type=float, nargs="+",
                         help="x / D of the stations (default: 0.2 D inside each face, "
                              "3 D and 2 D upstream of the body, 3 D and 6 D behind it)")
@@ -79,12 +80,13 @@ def main() -> None:
         inflow, outflow = float(setup["inflow_x"]), float(setup["outflow_x"])
         stations = args.stations or [inflow + 0.2, -3.0, -2.0, 3.0, 6.0, outflow - 0.2]
         summary = run.summary
-        rows.append({"label": label, "run": str(folder), "from": args.start,
+        start = args.start if args.start is not None else float(setup["average_from"])
+        rows.append({"label": label, "run": str(folder), "from": start,
                      "inflow_sigma": setup.get("inflow_sigma", 0.0),
                      **{key: summary.get(key) for key in (
                          "cd_mean", "recirculation_length", "separation_angle_shear_deg",
                          "strouhal", "inlet_velocity_mean")},
-                     **station_means(run, args.start, stations)})
+                     **station_means(run, start, stations)})
     for row in rows:
         print(f"{row['label']}: {row['snapshots']} snapshots from t = {row['from']:g}")
         for x, u, cp in zip(row["stations_x_D"], row["u_over_U"], row["cp"], strict=True):
