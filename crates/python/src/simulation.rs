@@ -6,7 +6,6 @@ use pyo3::types::{PyDict, PyList};
 use throughflow_core::diagnostics::global_sums;
 use throughflow_core::error::ParticleReport;
 use throughflow_core::simulation::TimeStepCollapse;
-use throughflow_core::vector::dot;
 use throughflow_core::{SearchBox, SimError, Simulation};
 
 use crate::checkpoint::{state_from_dict, state_to_dict};
@@ -402,21 +401,17 @@ impl PySimulation {
                 z.set_item("particles_removed", b.particles_removed)?;
                 z.set_item("face_fallbacks", b.face_fallbacks)?;
                 z.set_item("unsupported", b.unsupported)?;
-                // The zone particles' count and mean state: the mean velocity along the flow
-                // direction is the through-flow a non-reflecting inlet lets drift.
-                let (particles, direction) = (s.particles(), zone.flow_direction());
-                let (mut count, mut velocity, mut pressure) = (0usize, 0.0, 0.0);
-                for (i, m) in s.membership().iter().enumerate() {
-                    if m.map(usize::from) == Some(index) {
-                        count += 1;
-                        velocity += dot(&particles.v[i], &direction);
-                        pressure += particles.p[i];
-                    }
-                }
-                let mean = |sum: f64| if count > 0 { sum / count as f64 } else { f64::NAN };
+                let count = s
+                    .membership()
+                    .iter()
+                    .filter(|m| m.map(usize::from) == Some(index))
+                    .count();
                 z.set_item("particles_in_zone", count)?;
-                z.set_item("mean_normal_velocity", mean(velocity))?;
-                z.set_item("mean_pressure", mean(pressure))?;
+                // The zone particles' mean state: the mean velocity along the flow direction
+                // is the through-flow a non-reflecting inlet lets drift.
+                let mean = s.zone_mean(index);
+                z.set_item("mean_normal_velocity", mean.map_or(f64::NAN, |m| m.velocity))?;
+                z.set_item("mean_pressure", mean.map_or(f64::NAN, |m| m.pressure))?;
                 zones.append(z)?;
             }
             d.set_item("zones", zones)?;

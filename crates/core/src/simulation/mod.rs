@@ -532,43 +532,45 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    /// The mean state of zone `zone`'s particles (None while it holds none). The relaxed
+    /// Giles conditions steer it; the diagnostics report it.
+    pub fn zone_mean(&self, zone: usize) -> Option<ZoneMean> {
+        let direction = self.zones[zone].flow_direction();
+        let p = &self.particles;
+        let (mut n, mut sp, mut su, mut sr, mut sm, mut sa) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            if self.membership[i].map(usize::from) == Some(zone) {
+                let u = crate::vector::dot(&p.v[i], &direction);
+                n += 1;
+                sp += p.p[i];
+                su += u;
+                sr += p.rho[i];
+                sa += p.c[i];
+                sm += u / p.c[i].max(f64::MIN_POSITIVE);
+            }
+        }
+        let nf = n as f64;
+        (n > 0).then(|| ZoneMean {
+            pressure: sp / nf,
+            velocity: su / nf,
+            rho: sr / nf,
+            mach: sm / nf,
+            a: sa / nf,
+        })
+    }
+
     /// Advance the relaxed Giles conditions (inflow and outflow) from their zone-mean state.
     fn relax_zones(&mut self, dt: f64) {
-        for (z, zone) in self.zones.iter_mut().enumerate() {
-            let direction = zone.flow_direction();
-            let relaxed = match &zone.condition {
+        for z in 0..self.zones.len() {
+            let relaxed = match &self.zones[z].condition {
                 Condition::GilesInflow(c) => c.sigma > 0.0,
                 Condition::GilesOutflow(c) => c.sigma > 0.0,
                 _ => false,
             };
-            if !relaxed {
+            let Some(mean) = relaxed.then(|| self.zone_mean(z)).flatten() else {
                 continue;
-            }
-            let p = &self.particles;
-            let (mut n, mut sp, mut su, mut sr, mut sm, mut sa) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for i in 0..p.len() {
-                if self.membership[i] == Some(z as u16) {
-                    let u = crate::vector::dot(&p.v[i], &direction);
-                    n += 1;
-                    sp += p.p[i];
-                    su += u;
-                    sr += p.rho[i];
-                    sa += p.c[i];
-                    sm += u / p.c[i].max(f64::MIN_POSITIVE);
-                }
-            }
-            if n == 0 {
-                continue;
-            }
-            let nf = n as f64;
-            let mean = ZoneMean {
-                pressure: sp / nf,
-                velocity: su / nf,
-                rho: sr / nf,
-                mach: sm / nf,
-                a: sa / nf,
             };
-            match &mut zone.condition {
+            match &mut self.zones[z].condition {
                 Condition::GilesInflow(c) => c.relax(dt, self.time, &mean),
                 Condition::GilesOutflow(c) => c.relax(dt, self.time, &mean),
                 _ => {}
