@@ -199,6 +199,7 @@ def test_several_problems_are_reported_together() -> None:
     ({"setup": {"left_lo": -2.0}}, "setup.left_lo"),
     ({"physics": {"wall_density": "fluid_shepard"}}, "physics.wall_density"),
     ({"physics": {"wall_density": "fluid_linear"}}, "physics.wall_density"),
+    ({"physics": {"wall_proximity": 0.2}}, "physics.wall_proximity"),
 ])
 def test_cross_table_checks(changes: dict, key: str) -> None:
     error = rejected(minimal(**changes))
@@ -210,6 +211,15 @@ def test_the_fluid_density_walls_with_the_contact_force_are_accepted(wall_densit
     data = minimal(physics={"wall_density": wall_density,
                             "wall_contact": {"strength": 4.0, "range": 0.9}})
     assert case_from_dict(data, ()).physics.wall_density == wall_density
+
+
+def test_the_proximity_weight_goes_with_the_shepard_wall() -> None:
+    data = minimal(physics={"wall_density": "fluid_shepard", "wall_proximity": 0.2,
+                            "wall_contact": {"strength": 4.0, "range": 0.9}})
+    assert case_from_dict(data, ()).physics.wall_proximity == 0.2
+    error = rejected(minimal(physics={"wall_density": "fluid_shepard", "wall_proximity": 1.5,
+                                      "wall_contact": {"strength": 4.0, "range": 0.9}}))
+    assert error.keys == ["physics.wall_proximity"]
 
 
 def test_shear_wave_requires_physical_viscosity() -> None:

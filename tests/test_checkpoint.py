@@ -196,13 +196,15 @@ def cylinder_case(*extra: str):
                                 "output.plots=false", "run.threads=2", *extra])
 
 
-@pytest.mark.parametrize("wall_density", ["kernel_sum", "fluid_referenced", "fluid_shepard",
-                                          "fluid_linear"])
-def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path, wall_density) -> None:
+@pytest.mark.parametrize("wall", [("kernel_sum",), ("fluid_referenced",), ("fluid_shepard",),
+                                  ("fluid_linear",),
+                                  ("fluid_shepard", "physics.wall_proximity=0.3")])
+def test_core_state_round_trip_through_a_file_is_bitwise(tmp_path, wall) -> None:
     """Walls (density scales and initial densities, impulse), Giles zones and
     births/removals: state() written to a checkpoint file and read back restores a
     simulation that steps on bitwise."""
-    case = cylinder_case(f"physics.wall_density={wall_density}")
+    wall_density, *more = wall
+    case = cylinder_case(f"physics.wall_density={wall_density}", *more)
     initial = case.setup_spec.make_initial(case)
     settings = physics_settings(case)
 

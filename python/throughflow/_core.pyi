@@ -90,6 +90,7 @@ class PhysicsSettings(TypedDict):
     # "kernel_sum" (absent) | "fluid_referenced" | "fluid_shepard" | "fluid_linear"
     # (boundary/wall.rs)
     wall_density: str
+    wall_proximity: float  # absent or None: 0 (kappa, with "fluid_shepard" or "fluid_linear")
     particle_shifting: ParticleShiftingSettings | None  # absent or None: off
     time_step: TimeStepSettings
     duct_area: DuctAreaSettings | None  # absent or None: no duct

@@ -116,6 +116,14 @@ def _cross_checks(case: Case) -> list[Problem]:
             "fluid's own density, which pushes back on no approaching particle, but there is no "
             "[physics.wall_contact] to keep the fluid out of the walls: add one (the cylinder "
             'cases use strength = 4.0, range = 0.9), or use "kernel_sum"'))
+    if (case.physics.wall_proximity > 0.0
+            and case.physics.wall_density not in ("fluid_shepard", "fluid_linear")):
+        problems.append(Problem(
+            "physics.wall_proximity",
+            f"physics.wall_proximity = {case.physics.wall_proximity:g} adds to a wall density "
+            f'taken from the fluid\'s, but physics.wall_density = "{case.physics.wall_density}": '
+            'set physics.wall_density = "fluid_shepard" (or "fluid_linear"), or remove '
+            "physics.wall_proximity"))
     if case.time_step.dt_min >= case.time_step.dt_max:
         problems.append(Problem(
             "time_step.dt_min",

@@ -139,6 +139,7 @@ def physics_settings(case: Case) -> dict[str, Any]:
         if physics.heat_conduction and physics.physical_viscosity else None,
         "wall_contact": physics.wall_contact.model_dump() if physics.wall_contact else None,
         "wall_density": physics.wall_density,
+        "wall_proximity": physics.wall_proximity,
         "particle_shifting": physics.particle_shifting.model_dump()
         if physics.particle_shifting else None,
         "duct_area": None,  # set from the set-up's initial state (a nozzle's A(x))

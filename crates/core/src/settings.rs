@@ -240,6 +240,11 @@ pub struct PhysicsSettings {
     pub wall_contact: Option<WallContact>,
     /// How wall particles take their density from the fluid (boundary/wall.rs).
     pub wall_density: WallDensity,
+    /// Under `WallDensity::FluidShepard` or `FluidLinear`: the share kappa in [0, 1] of the
+    /// fluid-referenced sum's answer to the fluid's approach and retreat that the wall adds
+    /// to the fluid's density (with the Shepard density, 0 gives it alone and 1
+    /// `FluidReferenced`). Must be 0 otherwise.
+    pub wall_proximity: f64,
     /// Beyond the paper: fluid particles shifted down the concentration gradient each step.
     pub particle_shifting: Option<ParticleShifting>,
     pub time_step: TimeStepControl,
@@ -310,6 +315,13 @@ impl PhysicsSettings {
                 "strength must be finite and > 0, range in (0, 1] wall spacings",
             )?;
         }
+        require(
+            (0.0..=1.0).contains(&self.wall_proximity)
+                && (self.wall_proximity == 0.0
+                    || matches!(self.wall_density, WallDensity::FluidShepard | WallDensity::FluidLinear)),
+            "physics.wall_proximity",
+            "must be in [0, 1], and above 0 only with physics.wall_density = \"fluid_shepard\" or \"fluid_linear\"",
+        )?;
         if let Some(s) = self.particle_shifting {
             require(
                 s.coefficient > 0.0

@@ -58,6 +58,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         heat_conduction: None,
         wall_contact: None,
         wall_density: Default::default(),
+        wall_proximity: 0.0,
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

@@ -304,3 +304,46 @@ fn a_fluid_linear_wall_continues_a_density_gradient_into_the_wall() {
         "the Shepard wall was expected a spacing or more out along the field, off by {shepard:e}"
     );
 }
+
+/// The density of the wall particle under a fluid particle of the first row that is thrown
+/// away from the wall at `speed` (c = 1) for 0.01 time units (about 0.2 dx at speed 1), less
+/// that of a wall particle far from it, with the Shepard wall and proximity weight `kappa`.
+fn wall_density_drop_under_a_gap(kappa: f64) -> f64 {
+    let (mut particles, sbox) = channel(20, 10, 4, 0.0);
+    let lifted = 4 * 20 + 7;
+    particles.v[lifted] = [0.0, 1.0];
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.wall_density = WallDensity::FluidShepard;
+    settings.wall_proximity = kappa;
+    let mut sim = Simulation::new(particles, settings, sbox).unwrap();
+    sim.advance(0.01, None).unwrap();
+    let p = sim.particles();
+    let index_of = |id: usize| p.id.iter().position(|&i| i == id as u64).unwrap();
+    let (below, far) = (index_of(3 * 20 + 7), index_of(3 * 20 + 17));
+    p.rho[far] - p.rho[below]
+}
+
+#[test]
+fn the_proximity_weight_lets_the_shepard_wall_answer_a_gap() {
+    // kappa = 0: the Shepard density alone, which follows the fluid the lifted particle
+    // pushes up against (it rises a little under the gap). kappa > 0 adds kappa times the
+    // fluid-referenced sum's answer to the gap, which lowers the wall there and draws the
+    // fluid back: the drop runs linearly from kappa = 0 to 1 (up to the small change the
+    // different walls make to the motion over the run).
+    let none = wall_density_drop_under_a_gap(0.0);
+    let half = wall_density_drop_under_a_gap(0.5);
+    let full = wall_density_drop_under_a_gap(1.0);
+    eprintln!(
+        "wall density drop under the gap: {none:e} / {half:e} / {full:e} at kappa 0 / 0.5 / 1"
+    );
+    let answer = full - none;
+    assert!(
+        full > 5e-3 && answer > 5e-3,
+        "kappa = 1 does not answer the gap: {full:e} ({none:e} at 0)"
+    );
+    let midway = 0.5 * (none + full);
+    assert!(
+        (half - midway).abs() < 0.05 * answer,
+        "kappa = 0.5 gives {half:e}, midway is {midway:e}"
+    );
+}

@@ -163,6 +163,13 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             ("fluid_linear", WallDensity::FluidLinear),
         ],
     )?;
+    // Absent: the Shepard wall without the kernel sum's answer to the fluid's approach.
+    let wall_proximity: f64 = match d.get_item("wall_proximity")? {
+        Some(v) if !v.is_none() => v.extract().map_err(|_| {
+            PyValueError::new_err("settings key 'wall_proximity' must be a float or None")
+        })?,
+        _ => 0.0,
+    };
     let particle_shifting = optional_table(d, "particle_shifting")?
         .map(|t| -> PyResult<_> {
             Ok(ParticleShifting {
@@ -221,6 +228,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         heat_conduction,
         wall_contact,
         wall_density,
+        wall_proximity,
         particle_shifting,
         time_step,
         duct,

@@ -206,6 +206,15 @@ class PhysicsSettings(CaseModel):
                      "amplify noise); both need the wall contact force to keep the fluid out "
                      "(beyond the paper; crates/core/src/boundary/wall.rs)"),
         examples=["kernel_sum"])
+    wall_proximity: float = Field(
+        default=0.0, ge=0.0, le=1.0,
+        description=("with wall_density = 'fluid_shepard': the share kappa of the "
+                     "'fluid_referenced' sum's answer to the fluid's approach and retreat "
+                     "that the wall adds to the Shepard density (0: the Shepard density "
+                     "alone, 1: 'fluid_referenced'); a wall that answers gaps while "
+                     "following the fluid's pressure (beyond the paper; "
+                     "crates/core/src/boundary/wall.rs)"),
+        examples=[0.2])
     particle_shifting: ParticleShifting | None = None
 
 

@@ -46,6 +46,15 @@
 //!   amplifies the fluid's noise by more than `MAX_AMPLIFICATION` (a wall particle deep
 //!   in the body, a sliver of fluid in its support), or gives no positive finite density,
 //!   the Shepard density stands in.
+//!   *The proximity weight.* Neither form above answers a gap: the fluid can stand off
+//!   the wall with nothing drawing it back, and on the Re = 40 cylinder it stands off the
+//!   rear half and separates late. `PhysicsSettings::wall_proximity` (kappa) adds kappa
+//!   times the fluid-referenced sum's departure from the Shepard density,
+//!   (rho_w0 B_w - rho_f B_w0) / S_w0, to either: zero while the fluid around the wall
+//!   particle sits as in the initial layout, positive where it has closed in, negative
+//!   where a gap has opened. kappa = 1 with the Shepard density is `FluidReferenced`; a
+//!   small kappa keeps most of the Shepard wall's freedom from the kernel sum's noise and
+//!   closes the gap (validation/cylinder_re40/README.md, "The proximity weight").
 //! - **Internal energy**: the Shepard average of the fluid's, e_w = sum_f e_f W_wf /
 //!   sum_f W_wf (an adiabatic wall: no heat flux), so p_w = (gamma - 1) rho_w e_w.
 //! - **Velocity**: the wall particles keep the body's (zero) in the store, which continuity
@@ -196,15 +205,40 @@ impl WallKernelSum {
     /// The wall particle's density (`WallDensity` says how), given its density rho_w0 in
     /// the initial layout and scale = rho_w0 / S_w0. (Under `FluidReferenced` it is rho_w0
     /// in that layout only where the fluid around the wall has rho_w0 there too.)
-    pub fn density(&self, form: WallDensity, rho_w0: f64, scale: f64) -> f64 {
+    ///
+    /// `proximity` (kappa, `PhysicsSettings::wall_proximity`) adds to the Shepard density
+    /// kappa times the fluid-referenced sum's departure from it,
+    /// (rho_w0 B_w - rho_f B_w0) / S_w0: zero while the fluid around the wall particle sits
+    /// as in the initial layout at its own density, positive where it has closed in,
+    /// negative where a gap has opened.
+    pub fn density(&self, form: WallDensity, rho_w0: f64, scale: f64, proximity: f64) -> f64 {
         match (form, self.fluid_density()) {
             (WallDensity::FluidReferenced, Some(rho_f)) => {
-                scale * (rho_f / rho_w0 * self.wall + self.fluid_mass)
+                self.fluid_referenced(rho_f, rho_w0, scale)
             }
             // FluidLinear's fallback where its fit is refused (linear_fluid_densities)
-            (WallDensity::FluidShepard | WallDensity::FluidLinear, Some(rho_f)) => rho_f,
+            (WallDensity::FluidShepard | WallDensity::FluidLinear, Some(rho_f)) => {
+                rho_f + self.proximity_answer(rho_w0, scale, proximity)
+            }
             _ => scale * self.total,
         }
+    }
+
+    /// kappa (rho_w0 B_w - rho_f B_w0) / S_w0: what the fluid-referenced sum adds to the
+    /// Shepard density for fluid closer in (or farther out) than in the initial layout, times
+    /// `proximity` (kappa); 0 for kappa = 0 or without fluid in the support.
+    pub fn proximity_answer(&self, rho_w0: f64, scale: f64, proximity: f64) -> f64 {
+        match self.fluid_density() {
+            Some(rho_f) if proximity > 0.0 => {
+                proximity * (self.fluid_referenced(rho_f, rho_w0, scale) - rho_f)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// (rho_f A_w + rho_w0 B_w) / S_w0, with scale = rho_w0 / S_w0.
+    fn fluid_referenced(&self, rho_f: f64, rho_w0: f64, scale: f64) -> f64 {
+        scale * (rho_f / rho_w0 * self.wall + self.fluid_mass)
     }
 }
 
@@ -290,4 +324,39 @@ pub fn linear_fluid_densities<const D: usize>(
             },
         )
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::WallKernelSum;
+    use crate::settings::WallDensity;
+
+    #[test]
+    fn the_proximity_weight_runs_from_the_shepard_to_the_fluid_referenced_density() {
+        // A wall particle whose fluid sits 1% closer than in the initial layout (B_w up 1%)
+        // at a fluid density 0.5% above rho_w0.
+        let (rho_w0, wall, fluid0) = (1.0, 0.55, 0.45);
+        let scale = rho_w0 / (wall + fluid0);
+        let rho_f = 1.005;
+        let fluid_mass = 1.01 * fluid0;
+        let sum = WallKernelSum {
+            total: wall + fluid_mass,
+            wall,
+            fluid_mass,
+            fluid_volume: fluid_mass / rho_f,
+        };
+        let shepard = sum.density(WallDensity::FluidShepard, rho_w0, scale, 0.0);
+        let referenced = sum.density(WallDensity::FluidReferenced, rho_w0, scale, 0.0);
+        let blend = |kappa| sum.density(WallDensity::FluidShepard, rho_w0, scale, kappa);
+        assert!((shepard - rho_f).abs() < 1e-15);
+        assert!((blend(1.0) - referenced).abs() < 1e-15);
+        // rho_f + kappa (rho_w0 B_w - rho_f B_w0) / S_w0
+        let answer = (rho_w0 * fluid_mass - rho_f * fluid0) / (wall + fluid0);
+        for kappa in [0.1, 0.25, 0.5] {
+            assert!(
+                (blend(kappa) - (rho_f + kappa * answer)).abs() < 1e-15,
+                "kappa {kappa}"
+            );
+        }
+    }
 }

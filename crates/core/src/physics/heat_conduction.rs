@@ -92,6 +92,7 @@ mod tests {
             heat_conduction: Some(HeatConduction { conductivity }),
             wall_contact: None,
             wall_density: Default::default(),
+            wall_proximity: 0.0,
             particle_shifting: None,
             time_step: TimeStepControl::default(),
             duct: None,

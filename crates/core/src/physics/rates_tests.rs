@@ -49,6 +49,7 @@ fn all_models(exponent: f64) -> PhysicsSettings {
             range: 0.9,
         }),
         wall_density: WallDensity::KernelSum,
+        wall_proximity: 0.0,
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

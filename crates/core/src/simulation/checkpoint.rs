@@ -124,13 +124,14 @@ impl<const D: usize> Simulation<D> {
         }
         // A checkpoint written before the walls' initial densities were kept has scales
         // but no densities: the plain kernel sum needs only the scales.
-        if settings.wall_density == WallDensity::FluidReferenced
+        if (settings.wall_density == WallDensity::FluidReferenced || settings.wall_proximity > 0.0)
             && state.wall_density0.len() != state.wall_density_scale.len()
         {
             return Err(invalid(format!(
                 "it holds {} wall densities of the initial layout for {} wall particles, and \
-                 physics.wall_density = \"fluid_referenced\" needs every one: restart with \
-                 the \"kernel_sum\" wall density it was run with",
+                 physics.wall_density = \"fluid_referenced\" (or physics.wall_proximity above \
+                 0) needs every one: restart with the \"kernel_sum\" wall density it was run \
+                 with",
                 state.wall_density0.len(),
                 state.wall_density_scale.len()
             )));

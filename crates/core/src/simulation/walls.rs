@@ -47,10 +47,11 @@ impl<const D: usize> Simulation<D> {
                 // absent only after a checkpoint of an older version, which `from_state`
                 // restores under the plain sum alone (it never reads rho_w0)
                 let rho_w0 = self.wall_density0.get(&id).copied().unwrap_or(f64::NAN);
-                p.rho[i] = linear
-                    .as_ref()
-                    .and_then(|densities| densities[i])
-                    .unwrap_or_else(|| sum.density(self.settings.wall_density, rho_w0, scale));
+                let kappa = self.settings.wall_proximity;
+                p.rho[i] = match linear.as_ref().and_then(|densities| densities[i]) {
+                    Some(rho) => rho + sum.proximity_answer(rho_w0, scale, kappa),
+                    None => sum.density(self.settings.wall_density, rho_w0, scale, kappa),
+                };
                 p.p[i] = gas.pressure(p.rho[i], p.e[i]);
                 p.c[i] = gas.sound_speed(p.rho[i], p.p[i]);
             }
