@@ -208,10 +208,11 @@ class PhysicsSettings(CaseModel):
         examples=["kernel_sum"])
     wall_proximity: float = Field(
         default=0.0, ge=0.0, le=1.0,
-        description=("with wall_density = 'fluid_shepard': the share kappa of the "
-                     "'fluid_referenced' sum's answer to the fluid's approach and retreat "
-                     "that the wall adds to the Shepard density (0: the Shepard density "
-                     "alone, 1: 'fluid_referenced'); a wall that answers gaps while "
+        description=("with wall_density = 'fluid_shepard' or 'fluid_linear': the share "
+                     "kappa of the 'fluid_referenced' sum's answer to the fluid's approach "
+                     "and retreat that the wall adds to the fluid's density (with the "
+                     "Shepard density, 0 is it alone and 1 'fluid_referenced'); a wall that "
+                     "answers gaps while "
                      "following the fluid's pressure (beyond the paper; "
                      "crates/core/src/boundary/wall.rs)"),
         examples=[0.2])

@@ -207,7 +207,8 @@ impl WallKernelSum {
     /// in that layout only where the fluid around the wall has rho_w0 there too.)
     ///
     /// `proximity` (kappa, `PhysicsSettings::wall_proximity`) adds to the Shepard density
-    /// kappa times the fluid-referenced sum's departure from it,
+    /// (and to `FluidLinear`'s, in simulation/walls.rs) kappa times the fluid-referenced
+    /// sum's departure from the Shepard density,
     /// (rho_w0 B_w - rho_f B_w0) / S_w0: zero while the fluid around the wall particle sits
     /// as in the initial layout at its own density, positive where it has closed in,
     /// negative where a gap has opened.
@@ -218,7 +219,7 @@ impl WallKernelSum {
             }
             // FluidLinear's fallback where its fit is refused (linear_fluid_densities)
             (WallDensity::FluidShepard | WallDensity::FluidLinear, Some(rho_f)) => {
-                rho_f + self.proximity_answer(rho_w0, scale, proximity)
+                rho_f + self.answer_at(rho_f, rho_w0, scale, proximity)
             }
             _ => scale * self.total,
         }
@@ -228,11 +229,16 @@ impl WallKernelSum {
     /// Shepard density for fluid closer in (or farther out) than in the initial layout, times
     /// `proximity` (kappa); 0 for kappa = 0 or without fluid in the support.
     pub fn proximity_answer(&self, rho_w0: f64, scale: f64, proximity: f64) -> f64 {
-        match self.fluid_density() {
-            Some(rho_f) if proximity > 0.0 => {
-                proximity * (self.fluid_referenced(rho_f, rho_w0, scale) - rho_f)
-            }
-            _ => 0.0,
+        self.fluid_density()
+            .map_or(0.0, |rho_f| self.answer_at(rho_f, rho_w0, scale, proximity))
+    }
+
+    /// `proximity_answer` with the fluid's Shepard density rho_f already found.
+    fn answer_at(&self, rho_f: f64, rho_w0: f64, scale: f64, proximity: f64) -> f64 {
+        if proximity > 0.0 {
+            proximity * (self.fluid_referenced(rho_f, rho_w0, scale) - rho_f)
+        } else {
+            0.0
         }
     }
 
