@@ -76,6 +76,33 @@ def test_the_face_mean_outlet_reaches_the_core() -> None:
     assert outlet('setup.outflow_scope="face_mean"')["scope"] == "face_mean"
 
 
+def test_rings_graded_at_the_wall_take_their_own_h() -> None:
+    case = short("cylinder_re40_nonreflecting", "setup.wall_spacing_ratio=0.05")
+    state = case.setup_spec.make_initial(case)
+    dx = cylinder.lattice_spacing(case.setup)
+    codes = kind_codes()
+    wall, fluid = state.kind == codes["wall"], state.kind == codes["fluid"]
+    np.testing.assert_allclose(state.h[wall], 2 * 0.05)
+    r = np.hypot(state.x[:, 0], state.x[:, 1])
+    first = fluid & (r < 0.5 + 0.05)  # the first fluid ring, at R + dw / 2
+    assert first.any() and np.allclose(r[first], 0.525)
+    np.testing.assert_allclose(state.h[first], 2 * 0.05)
+    far = fluid & (r > 1.5)
+    np.testing.assert_allclose(state.h[far], 2 * dx)
+    # h grows from the wall's to the lattice's, never past it
+    assert state.h[fluid].min() == pytest.approx(0.1)
+    assert state.h[fluid].max() == pytest.approx(2 * dx)
+    area = 15.0 * 8.0 + 2 * 4 * dx * 8.0 - math.pi * 0.25
+    assert state.m[fluid].sum() == pytest.approx(area, rel=1e-9)
+
+
+def test_a_wall_spacing_not_finer_than_the_lattice_is_named_with_the_fix() -> None:
+    from throughflow.case import CaseError
+
+    with pytest.raises(CaseError, match="setup.wall_spacing_ratio = 0.2 is not finer"):
+        short("cylinder_re40_nonreflecting", "setup.wall_spacing_ratio=0.2")
+
+
 def test_a_missing_viscosity_is_named_with_the_fix() -> None:
     import tomllib
 
@@ -256,3 +283,14 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
         assert summary["inlet_velocity_mean"] == pytest.approx(1.0, abs=1e-12)
     else:
         assert 0.95 < summary["inlet_velocity_mean"] < 1.05
+
+
+def test_a_short_run_graded_at_the_wall_keeps_the_body_empty() -> None:
+    case = short("cylinder_re40_nonreflecting", "setup.wall_spacing_ratio=0.06", *NO_FILES,
+                 t_end=1.0)
+    summary = throughflow.run(case, progress=False).summary
+    assert SUMMARY_KEYS <= summary.keys()
+    assert summary["particles_inside_body"] == 0 and summary["particles_past_wall_ring"] == 0
+    assert summary["mass_budget_error"] < 1e-12
+    cp = {row[0]: row[1] for row in summary["cp_theta"]}
+    assert cp[0.0] - cp[90.0] > 1.0

@@ -215,6 +215,52 @@ def test_bad_geometry_is_refused():
         cylinder_particles(D, 0.11, *BOX, graded_y=lambda y: np.full_like(y, 0.2))
 
 
+# --- rings graded at the wall (beyond the paper: setup.wall_spacing_ratio) -----------------------
+
+
+@pytest.mark.parametrize("dw", [0.025, 0.0175])
+def test_rings_graded_at_the_wall(dw):
+    """The wall rings at dw, the fluid rings growing from dw to dx by `growth` per ring: no
+    close pairs or holes for the local spacing, volumes that tile the box less the disk and
+    the annulus in the wall, every ring's support ending inside the wall."""
+    dx, h, growth = 0.05, 0.1, 1.1
+    c = cylinder_particles(D, dx, *BOX, smoothing_length=h, wall_spacing=dw, growth=growth)
+    assert c.wall_spacing == dw
+    rings = np.array([c.fluid_spacing[c.fluid_ring == k][0] for k in range(c.fluid_rings)])
+    graded = rings < dx
+    assert rings[0] == pytest.approx(dw)
+    assert np.allclose(rings[1:][graded[1:]] / rings[:-1][graded[1:]], growth)
+    assert rings[~graded].min() == pytest.approx(dx) and rings.max() == pytest.approx(dx)
+    assert np.all(c.fluid_spacing[c.fluid_ring < 0] == dx)
+    # spacing: the nearest neighbour of each particle against its own local spacing
+    points = np.vstack([c.fluid, c.wall])
+    local = np.concatenate([c.fluid_spacing, np.full(c.n_wall, dw)])
+    d, _ = cKDTree(points).query(points, 2)
+    assert np.min(d[:, 1] / local) >= 0.7
+    hole = largest_empty_circle(c.fluid, c.region, dx)
+    assert hole.radius + hole.error_bound < 1.5 * dx
+    # volumes: the fluid tiles the region, the wall its annulus
+    assert c.fluid_volume.sum() == pytest.approx(c.region.area, rel=1e-12)
+    depth = c.wall_layers * dw
+    assert c.wall_volume.sum() == pytest.approx(math.pi * (R**2 - (R - depth) ** 2), rel=1e-12)
+    # each ring's support (2 h s_k / dx about its radius) ends inside the wall layers
+    r_k = np.array([np.hypot(*c.fluid[c.fluid_ring == k][0]) for k in range(c.fluid_rings)])
+    assert np.all(r_k - 2.0 * h * rings / dx >= R - depth - 0.5 * dw)
+    assert np.hypot(*c.fluid.T).min() == pytest.approx(R + 0.5 * dw)
+
+
+def test_wall_grading_off_is_the_uniform_layout():
+    a = cylinder_particles(D, 0.11, *BOX)
+    b = cylinder_particles(D, 0.11, *BOX, wall_spacing=0.11)
+    assert np.array_equal(a.fluid, b.fluid) and np.array_equal(a.wall, b.wall)
+    assert np.array_equal(a.fluid_volume, b.fluid_volume)
+    assert np.all(a.fluid_spacing == 0.11) and a.wall_spacing == 0.11
+    with pytest.raises(ValueError, match="wall_spacing"):
+        cylinder_particles(D, 0.11, *BOX, wall_spacing=0.2)
+    with pytest.raises(ValueError, match="growth"):
+        cylinder_particles(D, 0.11, *BOX, wall_spacing=0.05, growth=1.0)
+
+
 # --- graded y (issue 6) -------------------------------------------------------------------------
 
 

@@ -12,6 +12,12 @@ Layout (cylinder of radius ``R = D/2`` centred at the origin, nominal spacing ``
   added to the ring outside it), so more layers than the disk holds fill it completely.
 - **Fluid rings**: ``K`` rings at ``r_k = R + (k + 1/2) dx`` out to the blending radius
   ``r_b = R + K dx``, counted and weighted the same way.
+- **Graded near the wall** (``wall_spacing`` s_0 < dx, beyond the paper): the wall rings take
+  the spacing s_0, and the fluid rings next to the wall grow from it, each ``growth`` times
+  the one inside it (ring k spans [e_k, e_k + s_k], s_k = min(dx, s_0 growth^k)), until they
+  reach dx; the uniform rings and the lattice follow as above, with ``r_b`` the outer edge of
+  the last ring. Enough wall layers are laid for every ring's support (2 h_k with h_k = h s_k /
+  dx) to end inside the wall.
 - **Lattice**: a cell-centred tensor grid tiling ``[x_min, x_max) x [y_min, y_max)`` (the box
   edges on half-cells, ``y`` tiled exactly because it is periodic); every column has the same
   ``y`` positions. Lattice points whose cell centre is inside ``r_b`` are removed, so the ring
@@ -69,7 +75,8 @@ class CylinderParticles:
     ``lattice_x`` holds the columns of the finest row only).
 
     Scalars: ``diameter``, ``spacing`` (nominal, rings), ``spacing_x`` (lattice, uniform),
-    ``spacing_y`` (lattice, ``None`` when graded), ``blend_radius`` (``r_b``),
+    ``spacing_y`` (lattice, ``None`` when graded), ``wall_spacing`` (the wall rings' and the
+    first fluid ring's; ``spacing`` unless graded near the wall), ``blend_radius`` (``r_b``),
     ``fluid_rings`` (``K``), ``wall_layers``, ``relax_iterations`` run, and ``region`` (the
     :class:`FluidRegion`).
     """
@@ -85,8 +92,10 @@ class CylinderParticles:
     lattice_x: np.ndarray
     lattice_y: np.ndarray
     row_spacing_x: np.ndarray
+    fluid_spacing: np.ndarray
     diameter: float
     spacing: float
+    wall_spacing: float
     spacing_x: float
     spacing_y: float | None
     blend_radius: float
@@ -150,6 +159,8 @@ def cylinder_particles(
     relax_iterations: int = 100,
     relax_step: float = 0.2,
     off_axis: bool = False,
+    wall_spacing: float | None = None,
+    growth: float = 1.1,
 ) -> CylinderParticles:
     """Wall and fluid particles for a cylinder of ``diameter`` at the origin in the box
     ``[x_min, x_max) x [y_min, y_max)``.
@@ -184,20 +195,40 @@ def cylinder_particles(
       unstaggered rings (0, 2, 4, ...) have one at each stagnation point, where the
       mirror symmetry holds it: it cannot leave sideways, and those behind it on the axis
       pile onto it.
+    - ``wall_spacing``, ``growth``: grade the rings near the wall (module docstring): the wall
+      rings at ``wall_spacing`` (< ``spacing``), the fluid rings growing from it by ``growth``
+      (> 1) per ring up to ``spacing``. ``wall_layers`` then counts rings of ``wall_spacing``,
+      and ``ring_region`` is rounded to the edge of a uniform ring.
     """
     D, dx = float(diameter), float(spacing)
     if not (D > 0 and dx > 0):
         raise ValueError("diameter and spacing must be positive")
     R = 0.5 * D
     h = 2.0 * dx if smoothing_length is None else float(smoothing_length)
+    dw = dx if wall_spacing is None else float(wall_spacing)
+    if not 0 < dw <= dx:
+        raise ValueError(f"wall_spacing must be in (0, spacing], got {dw:g}")
+    if dw < dx and not growth > 1.0:
+        raise ValueError(f"growth must exceed 1 to grade the rings, got {growth:g}")
+    graded_rings = graded_ring_spacings(dw, dx, growth)
+    graded_depth = float(np.sum(graded_rings))
     if wall_layers is None:
-        wall_layers = max(1, math.ceil(2.0 * h / dx - 1e-9))
+        # every ring's support, 2 h_k = 2 h s_k / dx about its centre e_k + s_k / 2, ends inside
+        # the wall: at most wall_layers dw deep (the uniform rings' need is the first's, 2 h)
+        edges = np.concatenate([[0.0], np.cumsum(graded_rings)[:-1]])
+        need = max([2.0 * h * dw / dx]
+                   + list(2.0 * h * graded_rings / dx - edges - 0.5 * graded_rings + 0.5 * dw)
+                   + [2.0 * h - graded_depth])
+        wall_layers = max(1, math.ceil(need / dw - 1e-9))
     if wall_layers < 1:
         raise ValueError("wall_layers must be >= 1")
     if ring_region is None:
-        ring_region = R + max(0.5 * D, 6.0 * dx)
-    K = max(1, round((float(ring_region) - R) / dx))
-    r_b = R + K * dx
+        ring_region = R + graded_depth + max(0.5 * D, 6.0 * dx)
+    K_uniform = max(1, round((float(ring_region) - R - graded_depth) / dx))
+    ring_spacings = np.concatenate([graded_rings, np.full(K_uniform, dx)])
+    K = len(ring_spacings)
+    ring_edges = R + np.concatenate([[0.0], np.cumsum(ring_spacings)])
+    r_b = float(ring_edges[-1])
     reach = r_b + (relax_band + 1.0) * dx
     if min(-x_min, x_max, -y_min, y_max) < reach:
         raise ValueError(
@@ -208,15 +239,15 @@ def cylinder_particles(
     # --- wall rings, staggered against each other and against fluid ring 0 -----------------
     wall, wall_volume, wall_ring = [], [], []
     for k in range(wall_layers):
-        r = R - (k + 0.5) * dx
-        if r < 0 and wall:  # a core thinner than dx/2 is left empty; the ring outside owns it
-            wall_volume[-1] += math.pi * (R - k * dx) ** 2 / len(wall_volume[-1])
+        r = R - (k + 0.5) * dw
+        if r < 0 and wall:  # a core thinner than dw/2 is left empty; the ring outside owns it
+            wall_volume[-1] += math.pi * (R - k * dw) ** 2 / len(wall_volume[-1])
             break
-        pts = ring(max(r, 0.0), dx, stagger=(k % 2 == (1 if off_axis else 0)))
+        pts = ring(max(r, 0.0), dw, stagger=(k % 2 == (1 if off_axis else 0)))
         if len(pts) == 1:  # the centre: the rest of the disk
-            vol = np.full(1, math.pi * (R - k * dx) ** 2)
+            vol = np.full(1, math.pi * (R - k * dw) ** 2)
         else:
-            vol = np.full(len(pts), 2.0 * math.pi * r * dx / len(pts))
+            vol = np.full(len(pts), 2.0 * math.pi * r * dw / len(pts))
         wall.append(pts)
         wall_volume.append(vol)
         wall_ring.append(np.full(len(pts), k))
@@ -229,13 +260,14 @@ def cylinder_particles(
         wall_normal = np.where(wall_r[:, None] > 0, wall_pts / wall_r[:, None], 0.0)
 
     # --- fluid rings -------------------------------------------------------------------------
-    ring_pts, ring_vol, ring_idx = [], [], []
-    for k in range(K):
-        r = R + (k + 0.5) * dx
-        pts = ring(r, dx, stagger=off_axis or k % 2 == 1, even=off_axis)
+    ring_pts, ring_vol, ring_idx, ring_spacing = [], [], [], []
+    for k, s_k in enumerate(ring_spacings):
+        r = float(ring_edges[k]) + 0.5 * s_k
+        pts = ring(r, s_k, stagger=off_axis or k % 2 == 1, even=off_axis)
         ring_pts.append(pts)
-        ring_vol.append(np.full(len(pts), 2.0 * math.pi * r * dx / len(pts)))
+        ring_vol.append(np.full(len(pts), 2.0 * math.pi * r * s_k / len(pts)))
         ring_idx.append(np.full(len(pts), k))
+        ring_spacing.append(np.full(len(pts), s_k))
 
     # --- lattice -----------------------------------------------------------------------------
     xs, sx = uniform_axis(x_min, x_max, dx)
@@ -266,11 +298,14 @@ def cylinder_particles(
     fluid = np.vstack(ring_pts + [lat])
     volume = np.concatenate(ring_vol + [lat_vol])
     fluid_ring = np.concatenate(ring_idx + [np.full(len(lat), -1)])
+    fluid_spacing = np.concatenate(ring_spacing + [np.full(len(lat), dx)])
     kind = np.where(fluid_ring >= 0, FLUID_RING, FLUID_LATTICE).astype(np.int8)
 
     # --- blend relaxation --------------------------------------------------------------------
     r = np.hypot(fluid[:, 0], fluid[:, 1])
-    moving = (np.abs(r - r_b) < relax_band * dx) & (fluid_ring != 0)  # ring 0 stays exact
+    # ring 0 and the graded rings stay exact
+    exact = (fluid_ring >= 0) & (fluid_ring < max(1, len(graded_rings)))
+    moving = (np.abs(r - r_b) < relax_band * dx) & ~exact
     if relax_iterations > 0 and moving.any():
         pts = _relax(
             np.vstack([fluid, wall_pts]),
@@ -304,8 +339,10 @@ def cylinder_particles(
         lattice_x=xs,
         lattice_y=ys,
         row_spacing_x=row_spacing_x,
+        fluid_spacing=fluid_spacing,
         diameter=D,
         spacing=dx,
+        wall_spacing=dw,
         spacing_x=sx,
         spacing_y=spacing_y,
         blend_radius=r_b,
@@ -314,6 +351,19 @@ def cylinder_particles(
         relax_iterations=relax_iterations,
         region=region,
     )
+
+
+def graded_ring_spacings(wall_spacing: float, spacing: float, growth: float) -> np.ndarray:
+    """The spacings of the fluid rings that grow from ``wall_spacing`` by ``growth`` per ring
+    while below ``spacing`` (none when ``wall_spacing`` is ``spacing``)."""
+    if wall_spacing >= spacing * (1.0 - 1e-9):
+        return np.zeros(0)
+    count = math.ceil(math.log(spacing * (1.0 - 1e-9) / wall_spacing) / math.log(growth))
+    if count > 1000:
+        raise ValueError(f"grading from {wall_spacing:g} to {spacing:g} by {growth:g} per ring "
+                         f"takes {count} rings: raise the growth or the wall spacing")
+    rings = wall_spacing * growth ** np.arange(count)
+    return rings[rings < spacing * (1.0 - 1e-9)]
 
 
 def _rows(x_min: float, x_max: float, ys: np.ndarray, widths: np.ndarray,

@@ -24,6 +24,12 @@ lattice and the graded distribution is kept through the run. Lattice particles g
 ``smoothing_ratio`` times the square root of their cell; the rings and the walls h =
 ``smoothing_ratio`` dx.
 
+Grading at the wall (``wall_spacing_ratio``, beyond the paper): the wall rings take that
+spacing and the fluid rings grow from it by ``wall_growth`` per ring up to dx (see
+:func:`throughflow.geometry.cylinder.cylinder_particles`); each ring particle and each wall
+particle takes h = ``smoothing_ratio`` times its ring's spacing. The surface readings of the
+summary (cp, the near-wall velocity, the wall traction) then use the wall's spacing and h.
+
 Boundaries (``boundaries``): "prescribed" (paper set-up (a): u and T at the inlet, p at the
 outlet, the outlet's density and velocity the particles' own or extrapolated), "giles"
 (set-up (b): Giles non-reflecting inlet and outlet about the inlet state), or
@@ -46,7 +52,12 @@ from pydantic import Field
 
 from throughflow.case_schema.base import CaseModel
 from throughflow.case_schema.errors import Problem
-from throughflow.geometry.cylinder import FLUID_LATTICE, CylinderParticles, cylinder_particles
+from throughflow.geometry.cylinder import (
+    FLUID_LATTICE,
+    CylinderParticles,
+    cylinder_particles,
+    graded_ring_spacings,
+)
 from throughflow.geometry.lattice import graded_spacing
 from throughflow.setups.base import InitialState, Perturbation, Setup, internal_energy, kind_codes
 
@@ -90,6 +101,15 @@ class CylinderParams(CaseModel):
     coarse_from: float = Field(default=3.0, gt=0,
                                description="with coarse_spacing_ratio: |y| (in D) from which "
                                            "the spacing is the coarse one", examples=[3.0])
+    wall_spacing_ratio: float | None = Field(
+        default=None, gt=0,
+        description="grade the rings at the body: the wall rings' spacing / D, below "
+                    "spacing_ratio; the fluid rings grow from it by wall_growth per ring up "
+                    "to spacing_ratio (none: every ring at spacing_ratio; beyond the paper)",
+        examples=[0.025])
+    wall_growth: float = Field(default=1.1, ge=1.02, le=1.3,
+                               description="with wall_spacing_ratio: each fluid ring's spacing "
+                                           "over the one inside it", examples=[1.1])
     smoothing_ratio: float = Field(default=2.0, ge=1.5,
                                    description="h / dx (2D needs about 2)", examples=[2.0])
     boundaries: Literal["prescribed", "giles", "partially_reflecting"] = Field(
@@ -224,22 +244,44 @@ def zone_length(params: CylinderParams) -> float:
 
 
 def smoothing_length(params: CylinderParams) -> float:
-    """h near the body (everywhere, without grading)."""
+    """h of the uniform rings and the lattice near the body (everywhere, without grading)."""
     return params.smoothing_ratio * lattice_spacing(params)
+
+
+def wall_spacing(params: CylinderParams) -> float:
+    """The wall rings' spacing: wall_spacing_ratio D when graded at the wall, else dx."""
+    if params.wall_spacing_ratio is None:
+        return lattice_spacing(params)
+    return params.wall_spacing_ratio * params.diameter
+
+
+def wall_smoothing_length(params: CylinderParams) -> float:
+    """h of the wall particles and of the fluid ring next to them."""
+    return params.smoothing_ratio * wall_spacing(params)
+
+
+def wall_graded_depth(params: CylinderParams) -> float:
+    """How far out from the surface the graded rings reach (0 without wall grading)."""
+    if params.wall_spacing_ratio is None:
+        return 0.0
+    return float(np.sum(graded_ring_spacings(wall_spacing(params), lattice_spacing(params),
+                                              params.wall_growth)))
 
 
 @cache
 def _particles(diameter: float, dx: float, x_min: float, x_max: float, half_width: float,
                h: float, grading: tuple[float, float, float, float] | None,
-               off_axis: bool) -> CylinderParticles:
+               off_axis: bool, wall: tuple[float, float] | None) -> CylinderParticles:
+    at_wall = {} if wall is None else {"wall_spacing": wall[0], "growth": wall[1]}
     if grading is None:
         return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
-                                  smoothing_length=h, periodic_y=True, off_axis=off_axis)
+                                  smoothing_length=h, periodic_y=True, off_axis=off_axis,
+                                  **at_wall)
     coarse, y_fine, y_coarse, period = grading
     return cylinder_particles(diameter, dx, x_min, x_max, -half_width, half_width,
                               smoothing_length=h, periodic_y=True,
                               graded_y=graded_spacing(dx, coarse, y_fine, y_coarse),
-                              row_period=period, off_axis=off_axis)
+                              row_period=period, off_axis=off_axis, **at_wall)
 
 
 def particles(case: Case) -> CylinderParticles:
@@ -250,16 +292,20 @@ def particles(case: Case) -> CylinderParticles:
     if graded(params):
         grading = (params.coarse_spacing_ratio * D, params.fine_half_width * D,
                    params.coarse_from * D, zone)
+    wall = None
+    if params.wall_spacing_ratio is not None:
+        wall = (wall_spacing(params), params.wall_growth)
     return _particles(D, lattice_spacing(params), params.inflow_x * D - zone,
                       params.outflow_x * D + zone, 0.5 * params.width * D,
-                      smoothing_length(params), grading, params.rings == "off_axis")
+                      smoothing_length(params), grading, params.rings == "off_axis", wall)
 
 
 def fluid_smoothing_lengths(case: Case, body: CylinderParticles) -> np.ndarray:
     """h of each fluid particle: h / dx times its local spacing, the square root of its
-    cell for a lattice particle of a graded lattice, dx for the rest (rings, blend)."""
+    cell for a lattice particle of a graded lattice, its ring's spacing for a ring particle,
+    dx for the blend."""
     params: CylinderParams = case.setup
-    h = np.full(body.n_fluid, smoothing_length(params))
+    h = params.smoothing_ratio * body.fluid_spacing
     if graded(params):
         on_lattice = body.fluid_kind == FLUID_LATTICE
         h[on_lattice] = params.smoothing_ratio * np.sqrt(body.fluid_volume[on_lattice])
@@ -274,7 +320,19 @@ def check(case: Case) -> list[Problem]:
             "physics.physical_viscosity",
             "the cylinder needs a viscous fluid: add [physics.physical_viscosity] with mu = "
             "rho U D / Re, e.g. mu = 0.025 for Re = 40 with rho = U = D = 1"))
-    reach = 0.5 + (6 + 4) * params.spacing_ratio  # the ring region and its blend band, in D
+    fine = params.wall_spacing_ratio
+    if fine is not None and not 0.25 * params.spacing_ratio <= fine < params.spacing_ratio:
+        problems.append(Problem(
+            "setup.wall_spacing_ratio",
+            f"setup.wall_spacing_ratio = {fine:g} is not finer than setup.spacing_ratio = "
+            f"{params.spacing_ratio:g}: lower it, or remove it for rings at the uniform spacing"
+            if fine >= params.spacing_ratio else
+            f"setup.wall_spacing_ratio = {fine:g} is below a quarter of setup.spacing_ratio = "
+            f"{params.spacing_ratio:g} (the time step follows the finest h): raise it, or "
+            "refine setup.spacing_ratio as well"))
+        return problems
+    # the ring region and its blend band, in D
+    reach = 0.5 + wall_graded_depth(params) / params.diameter + (6 + 4) * params.spacing_ratio
     for key, distance in (("setup.inflow_x", -params.inflow_x),
                           ("setup.outflow_x", params.outflow_x),
                           ("setup.width", 0.5 * params.width)):
@@ -391,7 +449,7 @@ def make_initial(case: Case) -> InitialState:
         e=internal_energy(np.full(n, ref["p"]), rho, case.gas.gamma),
         m=rho * volume,
         h=np.concatenate([fluid_smoothing_lengths(case, body),
-                          np.full(n_wall, smoothing_length(params))]),
+                          np.full(n_wall, wall_smoothing_length(params))]),
         kind=kind,
         domain={"lo": [params.inflow_x * D - zone, -half],
                 "hi": [params.outflow_x * D + zone, half], "periodic": [False, True]},

@@ -10,6 +10,7 @@
 - cp(theta): the fluid pressure interpolated to the surface by first-order MLS at every
   output with t >= average_from, on the upper and lower halves, their average taken as
   the sample (the flow is symmetric); the summary holds its time mean and RMS deviation.
+  The fit's h is the wall particles' (with ``setup.wall_spacing_ratio``, the fine rings').
   p_inf is the time mean of the pressure at the inflow face (the mean over the fluid
   particles within h of it), as the reference's ``cp_inletavg``. ``cp_theta_quadratic``
   is the same with a quadratic MLS basis: the linear fit, one-sided at the wall, misses
@@ -20,8 +21,8 @@
   wall (MLS), both halves averaged.
 - particles_inside_body: the largest number of fluid particles inside r < D/2 at any output
   (strict: a particle pressed against the front stagnation point can sit a fraction of a
-  spacing inside the surface); particles_past_wall_ring: the same for r < D/2 - dx/2, past
-  the centres of the outermost wall ring, which is a particle in the wall itself.
+  spacing inside the surface); particles_past_wall_ring: the same for r < D/2 - dx_w/2, past
+  the centres of the outermost wall ring (dx_w its spacing), which is a particle in the wall itself.
 """
 
 from __future__ import annotations
@@ -42,6 +43,8 @@ from throughflow.setups.cylinder import (
     reference_state,
     smoothing_length,
     time_unit,
+    wall_smoothing_length,
+    wall_spacing,
     zone_length,
 )
 
@@ -146,10 +149,12 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
     case = result.case
     params: CylinderParams = case.setup
     R, dx, h = 0.5 * params.diameter, lattice_spacing(params), smoothing_length(params)
+    # at the surface, the wall's spacing and h (dx and h unless graded at the wall)
+    dw, hw = wall_spacing(params), wall_smoothing_length(params)
     half = 0.5 * params.width * params.diameter
     theta = np.arange(0.0, 180.0 + 1e-9, THETA_STEP)
     surface = [measures.surface_points(R, theta, upper) for upper in (True, False)]
-    near = [measures.surface_points(R + dx, theta, upper) for upper in (True, False)]
+    near = [measures.surface_points(R + dw, theta, upper) for upper in (True, False)]
     tangents = [measures.tangent_directions(theta, upper) for upper in (True, False)]
     line_x = np.arange(R, R + CENTRELINE_LENGTH * params.diameter, 0.25 * dx)
     line = np.column_stack([line_x, np.zeros_like(line_x)])
@@ -163,14 +168,15 @@ def _samples(result: RunResult, start: float) -> list[dict[str, np.ndarray]]:
         inside = snap["kind"] == fluid
         x, v, p = snap["x"][inside], snap["v"][inside], snap["p"][inside]
         interpolate = measures.PointInterpolator(x, h, (-half, half))
-        quadratic = measures.PointInterpolator(x, h, (-half, half), order=2)
+        at_wall = interpolate if hw == h else measures.PointInterpolator(x, hw, (-half, half))
+        quadratic = measures.PointInterpolator(x, hw, (-half, half), order=2)
         values = np.column_stack([p, v])
-        at_surface = [interpolate(s, values)[:, 0] for s in surface]
+        at_surface = [at_wall(s, values)[:, 0] for s in surface]
         at_surface_quadratic = [quadratic(s, p) for s in surface]
-        at_near = [np.einsum("ij,ij->i", interpolate(s, values)[:, 1:], tg)
+        at_near = [np.einsum("ij,ij->i", at_wall(s, values)[:, 1:], tg)
                    for s, tg in zip(near, tangents, strict=True)]
         at_face = (x[:, 0] >= face) & (x[:, 0] < face + h)
-        traction = _traction(snap, theta, R, lattice_spacing(params))
+        traction = _traction(snap, theta, R, dw)
         out.append({
             **traction,
             "t": t / unit,
@@ -205,10 +211,10 @@ def _traction(snap: dict[str, np.ndarray], theta: np.ndarray, radius: float,
 
 def inside_body(result: RunResult) -> tuple[int, int, float]:
     """(most fluid particles inside r < D/2 at any output, most past the outer wall ring
-    r < D/2 - dx/2, smallest fluid r / D seen)."""
+    r < D/2 - dx_w/2, smallest fluid r / D seen)."""
     fluid = kind_codes()["fluid"]
     R = 0.5 * result.case.setup.diameter
-    ring = R - 0.5 * lattice_spacing(result.case.setup)
+    ring = R - 0.5 * wall_spacing(result.case.setup)
     worst, past, closest = 0, 0, math.inf
     for _, snap in result.snapshots:
         x = snap["x"][snap["kind"] == fluid]
