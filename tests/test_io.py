@@ -162,12 +162,18 @@ def test_load_run_reads_what_the_writer_wrote(tmp_path: Path) -> None:
     for index, time in enumerate([0.0, 0.5, 1.0]):
         writer.write_row(diagnostics_row(diagnostics(2), time, 1e-3, index * 10, 2))
         writer.write_snapshot(particle_arrays(8, 2, seed=index), time, index * 10, {"case": "u"})
-    writer.write_summary({"l1_rho": 0.01, "bad": float("nan"), "n": np.int64(3)})
+    writer.write_summary({"l1_rho": 0.01, "bad": float("nan"), "n": np.int64(3),
+                          "cp_theta": [[0.0, float("nan"), 0.1], (5.0, -0.5, float("inf"))],
+                          "profile": np.array([1.0, np.nan]), "nested": {"x": np.float64("nan")}})
     writer.close()
 
     run = load_run(tmp_path / "run")
-    assert run.summary == {"l1_rho": 0.01, "bad": None, "n": 3}  # strict JSON: no NaN
-    json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert run.summary == {"l1_rho": 0.01, "bad": None, "n": 3,  # strict JSON: no NaN
+                           "cp_theta": [[0.0, None, 0.1], [5.0, -0.5, None]],
+                           "profile": [1.0, None], "nested": {"x": None}}
+    def refuse(constant: str) -> None:
+        raise ValueError(f"summary.json holds {constant}")
+    json.loads((tmp_path / "run" / "summary.json").read_text(), parse_constant=refuse)
     assert run.case["case"]["name"] == "unit"
     np.testing.assert_array_equal(run.diagnostics["t"], [0.0, 0.5, 1.0])
     assert len(run.snapshots) == 3 and run.snapshot(-1).time == 1.0

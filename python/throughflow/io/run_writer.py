@@ -30,6 +30,21 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"cannot write {type(value).__name__} to JSON")
 
 
+def _finite_or_null(value: Any) -> Any:
+    """``value`` with every inf or nan, at any depth (a cp table's row, an array), as None.
+
+    json writes them as Infinity/NaN, which strict readers (JavaScript, jq) reject."""
+    if isinstance(value, dict):
+        return {key: _finite_or_null(item) for key, item in value.items()}
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, list | tuple):
+        return [_finite_or_null(item) for item in value]
+    if isinstance(value, float | np.floating) and not math.isfinite(value):
+        return None
+    return value
+
+
 def write_json(path: Path, data: dict[str, Any]) -> Path:
     with atomic_path(path) as temporary:
         temporary.write_text(json.dumps(data, indent=2, default=_plain) + "\n", encoding="utf-8")
@@ -109,10 +124,7 @@ class RunWriter:
             self.pvd.add(time, vtu)
 
     def write_summary(self, summary: dict[str, Any]) -> Path:
-        # json writes inf/nan as Infinity/NaN, which strict readers reject: say null instead.
-        clean = {key: None if isinstance(value, float) and not math.isfinite(value) else value
-                 for key, value in summary.items()}
-        return write_json(self.path / run_dir.SUMMARY_FILE, clean)
+        return write_json(self.path / run_dir.SUMMARY_FILE, _finite_or_null(summary))
 
     def close(self) -> None:
         self.series.close()
