@@ -250,6 +250,34 @@ def test_the_steady_criterion_filters_the_ripple() -> None:
     assert measures.steady_change(t[:40], settled[:40], 20.0, 5.0) is None
 
 
+def test_angles_where_no_fluid_reached_the_surface_are_named() -> None:
+    """An output whose MLS found no fluid in reach at the front (a nan there) leaves those
+    angles' means none, and the summary lists them instead of only a NaN in the table."""
+    from throughflow.setups import cylinder_measures
+
+    case = short("cylinder_re40_nonreflecting")
+    params = case.setup
+    theta = np.arange(0.0, 180.0 + 1e-9, cylinder_measures.THETA_STEP)
+    radius, dx = 0.5 * params.diameter, cylinder.lattice_spacing(params)
+    line_x = np.arange(radius, radius + cylinder_measures.CENTRELINE_LENGTH * params.diameter,
+                       0.25 * dx)
+    p_ref = 71.43
+    surface = p_ref + 0.5 * np.cos(np.radians(theta))
+    samples = []
+    for k in range(3):
+        p = surface.copy()
+        if k == 1:
+            p[theta <= 12.0] = math.nan  # this output: nobody within reach at 0-12 deg
+        samples.append({"p_surface": p, "p_upper": p, "p_lower": p, "p_face": p_ref,
+                        "u_tangential": np.cos(np.radians(theta)),
+                        "u_centreline": line_x - 2.0})
+    figures = cylinder_measures._surface_figures(samples, case,
+                                                 {"rho": 1.0, "u": 1.0, "p": p_ref})
+    assert figures["cp_theta_unread_deg"] == [0.0, 5.0, 10.0]
+    cp = {row[0]: row[1] for row in figures["cp_theta"]}
+    assert math.isnan(cp[10.0]) and cp[15.0] == pytest.approx(math.cos(math.radians(15.0)))
+
+
 # --- short runs of the case files ---------------------------------------------------------------
 
 @pytest.mark.parametrize("name", CASES)
@@ -263,6 +291,7 @@ def test_a_short_run_has_the_summary_keys_and_keeps_the_body_empty(name: str) ->
     assert summary["mass_budget_error"] < 1e-12
     assert abs(summary["cl_mean"]) < 1e-6  # the start is mirror-symmetric about y = 0
     assert len(summary["cp_theta"]) == 37 and summary["cp_theta"][0][0] == 0.0
+    assert summary["cp_theta_unread_deg"] == []  # the fluid within the wall's reach all round
     # after the start-up: the front stagnation point above the sides by about 2.6 dynamic
     # pressures when steady (reference 1.18 and -1.43; p_inf itself still moves at t = 2),
     # and a drag of the order of the steady one (1.87; the start-up transient is in it)

@@ -391,6 +391,9 @@ def _surface_figures(samples: list[dict[str, Any]], case: Any,
     lower = np.array([s["p_lower"] for s in samples]).mean(axis=0)
     return {
         "cp_theta": table,
+        # where the MLS found no fluid within the wall's support at some output (its mean is
+        # then none): a fluid standing off the wall, e.g. a wall finer than the fluid at it
+        "cp_theta_unread_deg": [row[0] for row in table if not math.isfinite(row[1])],
         "cp_theta_quadratic": _cp_table(theta, cp_quadratic) if cp_quadratic.size else [],
         "cp_rms_mean": float(np.mean([row[2] for row in table])),
         "cp_asymmetry_max": float(np.nanmax(np.abs(upper - lower))
