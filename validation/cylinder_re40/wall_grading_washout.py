@@ -24,9 +24,11 @@ from typing import Any
 
 import numpy as np
 from throughflow import plots
+from throughflow.case import case_from_dict
 from throughflow.io.snapshots import load_snapshot
 from throughflow.provenance import git_revision
 from throughflow.setups.base import kind_codes
+from throughflow.setups.cylinder import wall_spacing
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -46,18 +48,11 @@ def arguments() -> argparse.Namespace:
     return parser.parse_args()
 
 
-def wall_spacing(setup: dict[str, Any]) -> float:
-    """The wall rings' spacing in D: the graded one, or the lattice's when ungraded."""
-    ratio = setup.get("wall_spacing_ratio") or setup["spacing_ratio"]
-    return float(ratio) * float(setup["diameter"])
-
-
 def near_wall_history(run: Any, depth: float) -> dict[str, Any]:
     """Per snapshot and band: the fluid within ``depth`` D of the surface and how far the
     closest CLOSEST sit off it, in wall spacings."""
-    setup = run.case["setup"]
-    radius = 0.5 * float(setup["diameter"])
-    dw = wall_spacing(setup)
+    params = case_from_dict(run.case).setup
+    radius, dw = 0.5 * params.diameter, wall_spacing(params)
     fluid = kind_codes()["fluid"]
     times, counts, first = [], {b[2]: [] for b in BANDS_DEG}, {b[2]: [] for b in BANDS_DEG}
     for path in run.snapshots:
