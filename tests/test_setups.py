@@ -156,7 +156,10 @@ SHORT = {"sod": ["time.end=0.02", "time.output_interval=0.01", "setup.n_left=80"
                          "cylinder_re40_shifting", "cylinder_re40_fine_wendland",
                          "cylinder_re100_graded", "cylinder_re100_uniform",
                          "cylinder_re100_graded_w16", "cylinder_re100_graded_w32",
-                         "cylinder_re100_graded_shifting")}}
+                         "cylinder_re100_graded_shifting")},
+         # 86,000 particles at dt = 0.0011: 18 steps
+         "cylinder_re40_graded_fine": ["time.end=0.02", "time.output_interval=0.01",
+                                       "setup.average_from=0.01"]}
 
 
 PASSES = ["reorder", "integrate", "neighbor_search", "zone_conditions", "wall_states", "rates",
