@@ -33,10 +33,12 @@ from throughflow.case import case_from_dict
 from throughflow.io.run_dir import load_run
 from throughflow.provenance import git_revision
 from throughflow.setups.base import kind_codes
+from throughflow.setups.cylinder import lattice_spacing, reference_state
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from run import REFERENCE, reference  # noqa: E402  (this folder's reference reader)
+from stopped_run import inflow_face_pressure  # noqa: E402
 from wall_density import labelled_run  # noqa: E402
 
 # Bin edges along y = 0 (x in D): coarse far upstream, fine near the surface at x = -0.5.
@@ -54,10 +56,10 @@ def reference_u(folder: Path = REFERENCE) -> np.ndarray:
 def stagnation_line(run_dir: Path, start: float) -> dict[str, Any]:
     """Time-mean u and cp of the fluid on y = 0 in the bins of EDGES, snapshots at t >= start."""
     run = load_run(run_dir)
-    summary = json.loads((run_dir / "summary.json").read_text())
-    setup = case_from_dict(run.case).setup
-    dx, q = summary["dx"], 0.5 * summary["rho_inf"] * summary["u_inf"] ** 2
-    face = setup.inflow_x * setup.diameter
+    case = case_from_dict(run.case)
+    ref = reference_state(case)
+    dx, q = lattice_spacing(case.setup), 0.5 * ref["rho"] * ref["u"] ** 2
+    face = case.setup.inflow_x * case.setup.diameter
     edges = np.array(EDGES)
     sums_u, sums_cp, counts = (np.zeros(len(edges) - 1) for _ in range(3))
     times = []
@@ -68,7 +70,7 @@ def stagnation_line(run_dir: Path, start: float) -> dict[str, Any]:
         times.append(snap.time)
         fluid = snap["kind"] == kind_codes()["fluid"]
         x, p, u = snap["x"][fluid], snap["p"][fluid], snap["v"][fluid][:, 0]
-        p_inf = p[(x[:, 0] >= face) & (x[:, 0] < face + 2.0 * dx)].mean()
+        p_inf = inflow_face_pressure(x, p, face, dx)
         on_axis = np.abs(x[:, 1]) < ON_AXIS * dx
         bins = np.digitize(x[on_axis, 0], edges) - 1
         keep = (bins >= 0) & (bins < len(counts))

@@ -37,6 +37,12 @@ SCALARS = ("cd_mean", "cd_pressure", "cd_repulsion", "cd_viscous", "cl_mean", "c
            "n_average_samples", "average_from")
 
 
+def inflow_face_pressure(x: np.ndarray, p: np.ndarray, face: float, dx: float) -> float:
+    """Mean pressure of the fluid within two spacings downstream of the inflow face: p_inf of
+    one snapshot, as the reference's cp_inletavg takes the inflow face's mean."""
+    return float(p[(x[:, 0] >= face) & (x[:, 0] < face + 2.0 * dx)].mean())
+
+
 def near_wall_cp(result: Any, theta_deg: tuple[float, ...] = (0, 30, 60, 90, 120, 150, 180),
                  layers: int = 4, half_width_deg: float = 4.0) -> dict[str, Any]:
     """The time-mean cp of the fluid particles by distance from the surface, in layers of
@@ -59,7 +65,7 @@ def near_wall_cp(result: Any, theta_deg: tuple[float, ...] = (0, 30, 60, 90, 120
             continue
         fluid = fields["kind"] == kind_codes()["fluid"]
         x, p = fields["x"][fluid][:, :2], fields["p"][fluid]
-        faces.append(p[(x[:, 0] >= face) & (x[:, 0] < face + 2.0 * dx)].mean())
+        faces.append(inflow_face_pressure(x, p, face, dx))
         layer = np.floor((np.hypot(x[:, 0], x[:, 1]) - radius) / dx).astype(int)
         theta = np.degrees(np.arctan2(np.abs(x[:, 1]), -x[:, 0]))
         for i, centre in enumerate(theta_deg):
