@@ -200,6 +200,7 @@ def test_several_problems_are_reported_together() -> None:
     ({"physics": {"wall_density": "fluid_shepard"}}, "physics.wall_density"),
     ({"physics": {"wall_density": "fluid_linear"}}, "physics.wall_density"),
     ({"physics": {"wall_proximity": 0.2}}, "physics.wall_proximity"),
+    ({"physics": {"wall_normal_velocity": "kept"}}, "physics.wall_normal_velocity"),
 ])
 def test_cross_table_checks(changes: dict, key: str) -> None:
     error = rejected(minimal(**changes))
@@ -394,3 +395,14 @@ def test_the_pressure_form_of_the_diffusion_is_refused_in_a_duct() -> None:
                         ["physics.density_diffusion.delta=0.1",
                          "physics.density_diffusion.form=density"])
     new_simulation(allowed, allowed.setup_spec.make_initial(allowed), 1)
+
+
+def test_the_kept_normal_velocity_goes_with_the_mirror_points() -> None:
+    path = ROOT / "cases" / "cylinder_re40_fine_wendland.toml"
+    kept = 'physics.wall_normal_velocity="kept"'
+    case = load_case(path, ['setup.wall_velocity="mirror"', kept])
+    assert case.physics.wall_normal_velocity == "kept"
+    with pytest.raises(CaseError) as info:
+        load_case(path, [kept])
+    assert info.value.keys == ["physics.wall_normal_velocity"]
+    assert 'setup.wall_velocity = "mirror"' in str(info.value)

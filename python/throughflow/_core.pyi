@@ -91,6 +91,7 @@ class PhysicsSettings(TypedDict):
     # (boundary/wall.rs)
     wall_density: str
     wall_proximity: float  # absent or None: 0 (kappa, with "fluid_shepard" or "fluid_linear")
+    wall_normal_velocity: str  # "reversed" (absent) | "kept" (boundary/wall.rs)
     particle_shifting: ParticleShiftingSettings | None  # absent or None: off
     time_step: TimeStepSettings
     duct_area: DuctAreaSettings | None  # absent or None: no duct

@@ -124,6 +124,15 @@ def _cross_checks(case: Case) -> list[Problem]:
             f'taken from the fluid\'s, but physics.wall_density = "{case.physics.wall_density}": '
             'set physics.wall_density = "fluid_shepard" (or "fluid_linear"), or remove '
             "physics.wall_proximity"))
+    if (case.physics.wall_normal_velocity == "kept"
+            and getattr(case.setup, "wall_velocity", None) != "mirror"):
+        problems.append(Problem(
+            "physics.wall_normal_velocity",
+            'physics.wall_normal_velocity = "kept" keeps the normal part of the fluid '
+            "velocity at the wall particles' mirror points, but this set-up gives none "
+            f"(setup.wall_velocity = {getattr(case.setup, 'wall_velocity', None)!r}): set "
+            'setup.wall_velocity = "mirror" (the cylinder set-up), or remove '
+            "physics.wall_normal_velocity"))
     if case.time_step.dt_min >= case.time_step.dt_max:
         problems.append(Problem(
             "time_step.dt_min",

@@ -140,6 +140,7 @@ def physics_settings(case: Case) -> dict[str, Any]:
         "wall_contact": physics.wall_contact.model_dump() if physics.wall_contact else None,
         "wall_density": physics.wall_density,
         "wall_proximity": physics.wall_proximity,
+        "wall_normal_velocity": physics.wall_normal_velocity,
         "particle_shifting": physics.particle_shifting.model_dump()
         if physics.particle_shifting else None,
         "duct_area": None,  # set from the set-up's initial state (a nozzle's A(x))

@@ -130,6 +130,21 @@ pub enum WallDensity {
     FluidLinear,
 }
 
+/// What the wall particles' viscous velocity does with the normal part of the fluid
+/// velocity at their mirror points (boundary/wall.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WallNormalVelocity {
+    /// v_w = -v_f(x_m): the whole velocity reversed, an odd continuation through the
+    /// surface (exact for a velocity that is linear in the distance from the wall).
+    #[default]
+    Reversed,
+    /// The tangential part reversed, the normal part kept: v_w = 2 (v_f . n) n - v_f. At a
+    /// no-slip wall the normal velocity starts quadratically (continuity: d(v.n)/dn = 0
+    /// there), so its continuation is even; the odd one halves its second derivative
+    /// across the wall's kernel support. Needs the mirror points (their offset gives n).
+    Kept,
+}
+
 /// Density diffusion (Molteni & Colagrossi 2009), physics/density_diffusion.rs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DensityDiffusion {
@@ -245,6 +260,8 @@ pub struct PhysicsSettings {
     /// to the fluid's density (with the Shepard density, 0 gives it alone and 1
     /// `FluidReferenced`). Must be 0 otherwise.
     pub wall_proximity: f64,
+    /// The normal part of the viscous wall velocity (boundary/wall.rs).
+    pub wall_normal_velocity: WallNormalVelocity,
     /// Beyond the paper: fluid particles shifted down the concentration gradient each step.
     pub particle_shifting: Option<ParticleShifting>,
     pub time_step: TimeStepControl,

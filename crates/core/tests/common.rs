@@ -59,6 +59,7 @@ pub fn settings(correction: KernelCorrection) -> PhysicsSettings {
         wall_contact: None,
         wall_density: Default::default(),
         wall_proximity: 0.0,
+        wall_normal_velocity: Default::default(),
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

@@ -3,7 +3,9 @@
 
 mod common;
 
-use throughflow_core::settings::{KernelCorrection, PhysicalViscosity, ViscousForm, WallDensity};
+use throughflow_core::settings::{
+    KernelCorrection, PhysicalViscosity, ViscousForm, WallDensity, WallNormalVelocity,
+};
 use throughflow_core::{ParticleInit, ParticleKind, Particles, SearchBox, Simulation};
 
 const GAMMA: f64 = 1.4;
@@ -346,4 +348,96 @@ fn the_proximity_weight_lets_the_shepard_wall_answer_a_gap() {
         (half - midway).abs() < 0.05 * answer,
         "kappa = 0.5 gives {half:e}, midway is {midway:e}"
     );
+}
+
+/// mu lap(v) of the fluid rows within `near` spacings of a flat wall when the fluid moves
+/// at `velocity(y)`, from one short step: (v(dt) - v(0)) / dt with the pressure uniform.
+fn viscous_acceleration_near_the_wall(
+    normal: WallNormalVelocity,
+    velocity: impl Fn(f64) -> [f64; 2],
+    near: f64,
+) -> Vec<(f64, [f64; 2])> {
+    let (n, rows, layers) = (20, 16, 4);
+    let dx = 1.0 / n as f64;
+    let (mut particles, sbox) = channel(n, rows, layers, 0.0);
+    for i in 0..particles.len() {
+        if particles.kind[i] == ParticleKind::Fluid {
+            particles.v[i] = velocity(particles.x[i][1]);
+        }
+    }
+    let offsets: Vec<[f64; 2]> = (0..particles.len())
+        .map(|i| [0.0, -2.0 * particles.x[i][1].min(0.0)])
+        .collect();
+    let mut settings = common::settings(KernelCorrection::BonetLok);
+    settings.physical_viscosity = Some(PhysicalViscosity {
+        mu: 0.01,
+        form: ViscousForm::AlongVelocityDifference,
+    });
+    settings.wall_normal_velocity = normal;
+    let mut sim = Simulation::new(particles, settings, sbox).unwrap();
+    sim.set_wall_mirror_offsets(&offsets).unwrap();
+    let dt = 1e-7;
+    // a first step so that the rates the next one starts from have the mirror points
+    sim.step(dt).unwrap();
+    // by id: the step may reorder the store
+    let before: std::collections::HashMap<u64, [f64; 2]> = sim
+        .particles()
+        .id
+        .iter()
+        .copied()
+        .zip(sim.particles().v.iter().copied())
+        .collect();
+    sim.step(dt).unwrap();
+    let p = sim.particles();
+    let mut rows: Vec<(f64, [f64; 2])> = Vec::new();
+    for row in 0..(near as usize) {
+        let y = (row as f64 + 0.5) * dx;
+        let members: Vec<usize> = (0..p.len())
+            .filter(|&i| p.kind[i] == ParticleKind::Fluid && (p.x[i][1] - y).abs() < 0.1 * dx)
+            .collect();
+        let mean = |k: usize| {
+            members
+                .iter()
+                .map(|&i| (p.v[i][k] - before[&p.id[i]][k]) / dt)
+                .sum::<f64>()
+                / members.len() as f64
+        };
+        rows.push((y, [mean(0), mean(1)]));
+    }
+    rows
+}
+
+#[test]
+fn keeping_the_normal_velocity_gives_its_second_derivative_at_a_no_slip_wall() {
+    // Near a no-slip wall the normal velocity starts quadratically, v_y = -a y^2, so
+    // mu lap(v_y) = -2 a mu: what raises the pressure at a stagnation point. Morris's
+    // operator gives 0.987 of it inside a lattice at h = 2 dx (settings.rs).
+    let exact = -2.0 * 0.01;
+    let ratios = |normal| -> Vec<f64> {
+        viscous_acceleration_near_the_wall(normal, |y| [0.0, -y * y], 4.0)
+            .iter()
+            .map(|(_, acc)| acc[1] / exact)
+            .collect()
+    };
+    let reversed = ratios(WallNormalVelocity::Reversed);
+    let kept = ratios(WallNormalVelocity::Kept);
+    // The odd continuation halves it in the first row (0.50 measured) ...
+    assert!(reversed[0] < 0.6, "reversed: {reversed:?}");
+    // ... the even one gives the interior's in every row, to the mirror fit's error.
+    for ratio in &kept {
+        assert!((ratio - 0.987).abs() < 0.02, "kept: {kept:?}");
+    }
+}
+
+#[test]
+fn a_linear_shear_feels_no_viscous_force_at_the_wall_either_way() {
+    // v_x = y is continued exactly by the reversed tangential part in both forms.
+    for normal in [WallNormalVelocity::Reversed, WallNormalVelocity::Kept] {
+        for (y, acc) in viscous_acceleration_near_the_wall(normal, |y| [y, 0.0], 4.0) {
+            assert!(
+                acc[0].abs() < 1e-8 && acc[1].abs() < 1e-8,
+                "{normal:?}, y = {y}: {acc:?}"
+            );
+        }
+    }
 }

@@ -9,6 +9,7 @@ use throughflow_core::settings::{
     ArtificialViscosity, DensityDiffusion, DiffusionForm, HeatConduction, Kernel, KernelCorrection,
     ParticleShifting, PhysicalViscosity, PhysicsSettings, Repulsion, ShiftSpeed, SmoothingLength,
     StepScheme, TimeStepControl, ViscositySwitch, ViscousForm, WallContact, WallDensity,
+    WallNormalVelocity,
 };
 
 /// The named option of a string key `dotted` (its last part in `d`): the first of
@@ -163,6 +164,15 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
             ("fluid_linear", WallDensity::FluidLinear),
         ],
     )?;
+    // Absent: the whole mirrored velocity reversed (boundary/wall.rs).
+    let wall_normal_velocity = choice(
+        d,
+        "wall_normal_velocity",
+        &[
+            ("reversed", WallNormalVelocity::Reversed),
+            ("kept", WallNormalVelocity::Kept),
+        ],
+    )?;
     // Absent: the Shepard wall without the kernel sum's answer to the fluid's approach.
     let wall_proximity: f64 = match d.get_item("wall_proximity")? {
         Some(v) if !v.is_none() => v.extract().map_err(|_| {
@@ -229,6 +239,7 @@ pub fn physics_settings(d: &Bound<'_, PyDict>) -> PyResult<PhysicsSettings> {
         wall_contact,
         wall_density,
         wall_proximity,
+        wall_normal_velocity,
         particle_shifting,
         time_step,
         duct,

@@ -216,6 +216,17 @@ class PhysicsSettings(CaseModel):
                      "following the fluid's pressure (beyond the paper; "
                      "crates/core/src/boundary/wall.rs)"),
         examples=[0.2])
+    wall_normal_velocity: Literal["reversed", "kept"] = Field(
+        default="reversed",
+        description=("with setup.wall_velocity = 'mirror': what the wall particles' viscous "
+                     "velocity does with the normal part of the fluid velocity at their "
+                     "mirror points. 'reversed' reverses the whole velocity (an odd "
+                     "continuation through the surface); 'kept' reverses the tangential part "
+                     "and keeps the normal part, the even continuation that a no-slip wall's "
+                     "normal velocity (quadratic in the distance) has, so the viscous terms "
+                     "see its second derivative across the wall (beyond the paper; "
+                     "crates/core/src/boundary/wall.rs)"),
+        examples=["kept"])
     particle_shifting: ParticleShifting | None = None
 
 

@@ -68,6 +68,16 @@
 //!   wall layer, whose mirror point is 0.5 dx in; on the Re = 40 cylinder at dx = 0.11 D
 //!   the mirror points nevertheless gave a slightly larger viscous drag (Cd_v 0.89 against
 //!   0.82 over t U/D = 20-30; reference 0.63), so the cylinder cases keep the average.
+//!   *The normal part* (`WallNormalVelocity`). Reversing the whole velocity continues it
+//!   oddly through the surface, which is exact for a velocity linear in the distance from
+//!   the wall: the tangential part of a no-slip flow. The normal part starts quadratically
+//!   (continuity: d(v.n)/dn = -div_t v_t = 0 on a no-slip wall), so its odd continuation
+//!   has a kink, and the viscous terms see half its second derivative in the first fluid
+//!   row (0.50 of mu lap v on a flat wall at h = 2 dx, tests/walls.rs). That second
+//!   derivative is what raises the pressure at a stagnation point above the dynamic
+//!   pressure. `WallNormalVelocity::Kept` reverses the tangential part only,
+//!   v_w = 2 (v_f . n) n - v_f with n along the mirror offset: the even continuation,
+//!   which gives the interior's second derivative in every row.
 //!
 //! A wall particle with no fluid within its support keeps its last energy and velocity,
 //! and its density stays at rho_w0 (its kernel sum does not change).
@@ -80,7 +90,7 @@ use crate::correction::{rkpm_weights, RkpmSample};
 
 use crate::kernel::{support, Kernel};
 use crate::particles::{ParticleKind, Particles};
-use crate::settings::WallDensity;
+use crate::settings::{WallDensity, WallNormalVelocity};
 use crate::vector::{norm, Vector};
 
 /// The velocity a wall particle shows the viscous terms and its internal energy.
@@ -101,6 +111,7 @@ pub fn wall_states<const D: usize, M>(
     sbox: &SearchBox<D>,
     kernel: Kernel,
     mirror_offset: M,
+    normal_velocity: WallNormalVelocity,
 ) -> Vec<Option<WallState<D>>>
 where
     M: Fn(usize) -> Option<Vector<D>> + Sync,
@@ -131,15 +142,38 @@ where
                 return None;
             }
             let e = se / sw;
-            let fluid_velocity = mirror_offset(w)
+            let offset = mirror_offset(w);
+            let fluid_velocity = offset
                 .and_then(|offset| velocity_at(particles, search, sbox, w, offset))
                 .unwrap_or(sv.map(|s| s / sw));
             (e > 0.0).then(|| WallState {
-                v: fluid_velocity.map(|v| -v),
+                v: reflected(fluid_velocity, offset, normal_velocity),
                 e,
             })
         })
         .collect()
+}
+
+/// The viscous velocity of a wall particle at rest from the fluid velocity v_f at (or
+/// around) its mirror point: -v_f, or under `WallNormalVelocity::Kept` with the part along
+/// the surface normal (the mirror offset's direction) kept, 2 (v_f . n) n - v_f. Without an
+/// offset there is no normal, and the whole velocity is reversed.
+fn reflected<const D: usize>(
+    fluid_velocity: Vector<D>,
+    mirror_offset: Option<Vector<D>>,
+    normal_velocity: WallNormalVelocity,
+) -> Vector<D> {
+    let reversed = fluid_velocity.map(|v| -v);
+    let Some(offset) = mirror_offset.filter(|_| normal_velocity == WallNormalVelocity::Kept) else {
+        return reversed;
+    };
+    let length = norm(&offset);
+    if length <= 0.0 {
+        return reversed;
+    }
+    let normal = offset.map(|x| x / length);
+    let along: f64 = (0..D).map(|k| fluid_velocity[k] * normal[k]).sum();
+    std::array::from_fn(|k| 2.0 * along * normal[k] - fluid_velocity[k])
 }
 
 /// The fluid velocity at x_w + offset by first-order RKPM over the fluid particles within
@@ -334,8 +368,27 @@ pub fn linear_fluid_densities<const D: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::WallKernelSum;
-    use crate::settings::WallDensity;
+    use super::{reflected, WallKernelSum};
+    use crate::settings::{WallDensity, WallNormalVelocity};
+
+    #[test]
+    fn the_kept_normal_part_is_the_fluid_velocity_mirrored_in_the_surface() {
+        // a wall particle 0.3 below a surface tilted 30 degrees: n = (-sin, cos)
+        let (s, c) = (0.5_f64, 0.75_f64.sqrt());
+        let offset = Some([-0.6 * s, 0.6 * c]);
+        let v = [0.4, -0.9];
+        let kept = reflected(v, offset, WallNormalVelocity::Kept);
+        let along = |u: [f64; 2]| -s * u[0] + c * u[1];
+        let across = |u: [f64; 2]| c * u[0] + s * u[1];
+        assert!((along(kept) - along(v)).abs() < 1e-15);
+        assert!((across(kept) + across(v)).abs() < 1e-15);
+        assert_eq!(
+            reflected(v, offset, WallNormalVelocity::Reversed),
+            [-0.4, 0.9]
+        );
+        // without a mirror point there is no normal: reversed
+        assert_eq!(reflected(v, None, WallNormalVelocity::Kept), [-0.4, 0.9]);
+    }
 
     #[test]
     fn the_proximity_weight_runs_from_the_shepard_to_the_fluid_referenced_density() {

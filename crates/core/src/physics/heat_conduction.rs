@@ -93,6 +93,7 @@ mod tests {
             wall_contact: None,
             wall_density: Default::default(),
             wall_proximity: 0.0,
+            wall_normal_velocity: Default::default(),
             particle_shifting: None,
             time_step: TimeStepControl::default(),
             duct: None,

@@ -50,6 +50,7 @@ fn all_models(exponent: f64) -> PhysicsSettings {
         }),
         wall_density: WallDensity::KernelSum,
         wall_proximity: 0.0,
+        wall_normal_velocity: Default::default(),
         particle_shifting: None,
         time_step: TimeStepControl::default(),
         duct: None,

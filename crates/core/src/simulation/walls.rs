@@ -20,6 +20,7 @@ impl<const D: usize> Simulation<D> {
             &self.sbox,
             self.settings.kernel,
             |w| mirrors.get(&ids[w]).copied(),
+            self.settings.wall_normal_velocity,
         );
         let sums = wall_kernel_sums(
             &self.particles,
