@@ -129,9 +129,8 @@ def _cross_checks(case: Case) -> list[Problem]:
         problems.append(Problem(
             "physics.wall_normal_velocity",
             'physics.wall_normal_velocity = "kept" keeps the normal part of the fluid '
-            "velocity at the wall particles' mirror points, but this set-up gives none "
-            f"(setup.wall_velocity = {getattr(case.setup, 'wall_velocity', None)!r}): set "
-            'setup.wall_velocity = "mirror" (the cylinder set-up), or remove '
+            "velocity at the wall particles' mirror points, which only the cylinder set-up "
+            'gives, with setup.wall_velocity = "mirror": set that, or remove '
             "physics.wall_normal_velocity"))
     if case.time_step.dt_min >= case.time_step.dt_max:
         problems.append(Problem(

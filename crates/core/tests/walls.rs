@@ -353,6 +353,7 @@ fn the_proximity_weight_lets_the_shepard_wall_answer_a_gap() {
 /// mu lap(v) of the fluid rows within `near` spacings of a flat wall when the fluid moves
 /// at `velocity(y)`, from one short step: (v(dt) - v(0)) / dt with the pressure uniform.
 fn viscous_acceleration_near_the_wall(
+    form: ViscousForm,
     normal: WallNormalVelocity,
     velocity: impl Fn(f64) -> [f64; 2],
     near: f64,
@@ -369,10 +370,7 @@ fn viscous_acceleration_near_the_wall(
         .map(|i| [0.0, -2.0 * particles.x[i][1].min(0.0)])
         .collect();
     let mut settings = common::settings(KernelCorrection::BonetLok);
-    settings.physical_viscosity = Some(PhysicalViscosity {
-        mu: 0.01,
-        form: ViscousForm::AlongVelocityDifference,
-    });
+    settings.physical_viscosity = Some(PhysicalViscosity { mu: 0.01, form });
     settings.wall_normal_velocity = normal;
     let mut sim = Simulation::new(particles, settings, sbox).unwrap();
     sim.set_wall_mirror_offsets(&offsets).unwrap();
@@ -409,23 +407,33 @@ fn viscous_acceleration_near_the_wall(
 
 #[test]
 fn keeping_the_normal_velocity_gives_its_second_derivative_at_a_no_slip_wall() {
-    // Near a no-slip wall the normal velocity starts quadratically, v_y = -a y^2, so
-    // mu lap(v_y) = -2 a mu: what raises the pressure at a stagnation point. Morris's
-    // operator gives 0.987 of it inside a lattice at h = 2 dx (settings.rs).
+    // Near a no-slip wall the normal velocity starts quadratically, v_y = -y^2: its second
+    // derivative is what raises the pressure at a stagnation point. Each viscous operator
+    // has its own interior value on this lattice at h = 2 dx: Morris's 0.987 of mu lap v,
+    // the paper's eq. 7 2.99 of it (it adds 2 mu grad div v for a compressible field).
     let exact = -2.0 * 0.01;
-    let ratios = |normal| -> Vec<f64> {
-        viscous_acceleration_near_the_wall(normal, |y| [0.0, -y * y], 4.0)
-            .iter()
-            .map(|(_, acc)| acc[1] / exact)
-            .collect()
-    };
-    let reversed = ratios(WallNormalVelocity::Reversed);
-    let kept = ratios(WallNormalVelocity::Kept);
-    // The odd continuation halves it in the first row (0.50 measured) ...
-    assert!(reversed[0] < 0.6, "reversed: {reversed:?}");
-    // ... the even one gives the interior's in every row, to the mirror fit's error.
-    for ratio in &kept {
-        assert!((ratio - 0.987).abs() < 0.02, "kept: {kept:?}");
+    for (form, interior) in [
+        (ViscousForm::AlongVelocityDifference, 0.987),
+        (ViscousForm::ProjectedOnSeparation, 2.986),
+    ] {
+        let ratios = |normal| -> Vec<f64> {
+            viscous_acceleration_near_the_wall(form, normal, |y| [0.0, -y * y], 4.0)
+                .iter()
+                .map(|(_, acc)| acc[1] / exact / interior)
+                .collect()
+        };
+        let reversed = ratios(WallNormalVelocity::Reversed);
+        let kept = ratios(WallNormalVelocity::Kept);
+        // The odd continuation about halves it in the first row (0.50 and 0.46 measured) ...
+        assert!(
+            (0.4..0.55).contains(&reversed[0]),
+            "{form:?}, reversed: {reversed:?}"
+        );
+        // ... the even one gives the interior's in every row, to the mirror fit's error
+        // (1.016 and 1.032 in the first row).
+        for ratio in &kept {
+            assert!((ratio - 1.0).abs() < 0.04, "{form:?}, kept: {kept:?}");
+        }
     }
 }
 
@@ -433,7 +441,8 @@ fn keeping_the_normal_velocity_gives_its_second_derivative_at_a_no_slip_wall() {
 fn a_linear_shear_feels_no_viscous_force_at_the_wall_either_way() {
     // v_x = y is continued exactly by the reversed tangential part in both forms.
     for normal in [WallNormalVelocity::Reversed, WallNormalVelocity::Kept] {
-        for (y, acc) in viscous_acceleration_near_the_wall(normal, |y| [y, 0.0], 4.0) {
+        let form = ViscousForm::AlongVelocityDifference;
+        for (y, acc) in viscous_acceleration_near_the_wall(form, normal, |y| [y, 0.0], 4.0) {
             assert!(
                 acc[0].abs() < 1e-8 && acc[1].abs() < 1e-8,
                 "{normal:?}, y = {y}: {acc:?}"
