@@ -91,7 +91,7 @@ use crate::correction::{rkpm_weights, RkpmSample};
 use crate::kernel::{support, Kernel};
 use crate::particles::{ParticleKind, Particles};
 use crate::settings::{WallDensity, WallNormalVelocity};
-use crate::vector::{norm, Vector};
+use crate::vector::{dot, norm, Vector};
 
 /// The velocity a wall particle shows the viscous terms and its internal energy.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -172,7 +172,7 @@ fn reflected<const D: usize>(
         return reversed;
     }
     let normal = offset.map(|x| x / length);
-    let along: f64 = (0..D).map(|k| fluid_velocity[k] * normal[k]).sum();
+    let along = dot(&fluid_velocity, &normal);
     std::array::from_fn(|k| 2.0 * along * normal[k] - fluid_velocity[k])
 }
 
